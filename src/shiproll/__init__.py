@@ -1,0 +1,8 @@
+"""shiproll: roll stability of ships in waves.
+
+Layers (data flows one way, see ``docs/architecture`` in the README):
+``descriptions`` (validated inputs) -> ``models`` (physics) -> ``solvers`` (numerics)
+-> ``studies`` (labelled xarray results) -> ``interfaces`` (CLI, files, figures).
+"""
+
+__version__ = "0.1.0"

@@ -1,0 +1,1 @@
+"""Physics: equations of motion assembled from descriptions (right-hand sides, coefficients)."""

@@ -1,0 +1,1 @@
+"""Numerics: Floquet theory, time integration and the compiled kernels behind them."""

@@ -1,0 +1,56 @@
+"""Floquet multipliers of the damped Hill equation y'' + c y' + (p + r cos s) y = 0 (period 2 pi).
+
+Thin array wrappers over the compiled kernel in ``_hill_kernel``; ``shiproll.solvers.floquet``
+holds the general (any model, scipy) reference path that the tests compare these against.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from shiproll.solvers._hill_kernel import hill_monodromy_batch
+
+
+@dataclass(frozen=True)
+class HillSettings:
+    """Accuracy of the kernel: extrapolation levels and phase [rad] per segment.
+
+    The default reaches about 1e-13 relative error in the monodromy matrix against DOP853 at
+    rtol 1e-13 over the tested range (tests/test_hill_kernel.py).
+    """
+
+    levels: int = 6
+    phase_per_segment: float = 0.5
+
+
+DEFAULT_SETTINGS = HillSettings()
+
+
+def monodromy(c, p, r, settings: HillSettings = DEFAULT_SETTINGS) -> np.ndarray:
+    """Monodromy matrices, shape ``broadcast(c, p, r).shape + (2, 2)``; NaN where any input is NaN."""
+    c, p, r = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (c, p, r)))
+    shape = c.shape
+    flat = [np.ascontiguousarray(x.ravel()) for x in (c, p, r)]
+    valid = np.isfinite(flat[0]) & np.isfinite(flat[1]) & np.isfinite(flat[2])
+    out = np.full((flat[0].size, 2, 2), np.nan)
+    if valid.any():
+        out[valid] = hill_monodromy_batch(
+            flat[0][valid], flat[1][valid], flat[2][valid], settings.levels, settings.phase_per_segment
+        )
+    return out.reshape(shape + (2, 2))
+
+
+def multipliers_2x2(matrices: np.ndarray) -> np.ndarray:
+    """Both eigenvalues of each 2x2 matrix (complex), largest modulus first."""
+    trace = matrices[..., 0, 0] + matrices[..., 1, 1]
+    det = matrices[..., 0, 0] * matrices[..., 1, 1] - matrices[..., 0, 1] * matrices[..., 1, 0]
+    root = np.sqrt((trace**2 - 4.0 * det).astype(complex))
+    mu1 = 0.5 * (trace + root)
+    mu2 = 0.5 * (trace - root)
+    swap = np.abs(mu2) > np.abs(mu1)
+    return np.stack([np.where(swap, mu2, mu1), np.where(swap, mu1, mu2)], axis=-1)
+
+
+def largest_multiplier(c, p, r, settings: HillSettings = DEFAULT_SETTINGS) -> np.ndarray:
+    """Largest Floquet multiplier modulus |mu|max over one period: > 1 means unstable."""
+    return np.abs(multipliers_2x2(monodromy(c, p, r, settings))[..., 0])

@@ -1,0 +1,1 @@
+"""Studies: the questions users ask, answered as labelled xarray Datasets with provenance."""

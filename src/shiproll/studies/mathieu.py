@@ -1,0 +1,254 @@
+"""Mathieu/Floquet studies: Ince-Strutt charts, critical GM variation, unstable frequency bands.
+
+All of them rest on one number per point, the Floquet discriminant of the damped equation
+y'' + c y' + (p + r cos s) y = 0 over one parametric period: with trace T and determinant
+D = exp(-2 pi c) of the monodromy, the multipliers solve mu^2 - T mu + D = 0, so
+
+    unstable  <=>  |T| > 1 + D        (the largest |mu| exceeds 1).
+
+``instability_margin`` = |T| - (1 + D) is smooth across the transition curves, also for zero
+damping, where |mu| = 1 on the whole stable region and cannot be root-found.
+"""
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq, minimize_scalar
+from scipy.special import mathieu_a, mathieu_b
+
+from shiproll.descriptions._checks import integer, number
+from shiproll.errors import ShiprollInputError
+from shiproll.models.mathieu import canonical_coefficients, ship_form_coefficients
+from shiproll.solvers.hill import DEFAULT_SETTINGS, HillSettings, monodromy, multipliers_2x2
+from shiproll.studies.provenance import coordinate, provenance
+
+Progress = Callable[[int, int], None]
+
+H_MAX_DEFAULT = 4.0
+
+
+def instability_margin(matrices: np.ndarray) -> np.ndarray:
+    """|T| - (1 + D) of 2x2 monodromy matrices: > 0 unstable, < 0 asymptotically stable."""
+    trace = matrices[..., 0, 0] + matrices[..., 1, 1]
+    det = matrices[..., 0, 0] * matrices[..., 1, 1] - matrices[..., 0, 1] * matrices[..., 1, 0]
+    return np.abs(trace) - (1.0 + det)
+
+
+def ship_form_margin(frequency_ratio, gm_ratio, damping_ratio, settings: HillSettings = DEFAULT_SETTINGS):
+    """Instability margin of phi'' + 2 zeta w4 phi' + w4^2 (1 + h cos w_e t) phi = 0 at R = w_e / w4."""
+    return instability_margin(monodromy(*ship_form_coefficients(frequency_ratio, gm_ratio, damping_ratio), settings))
+
+
+def _check_damping(damping_ratio, source):
+    return number(damping_ratio, "damping ratio", source, ge=0)
+
+
+def critical_gm_ratio(
+    frequency_ratio: float,
+    damping_ratio: float,
+    h_max: float = H_MAX_DEFAULT,
+    scan_points: int = 801,
+    settings: HillSettings = DEFAULT_SETTINGS,
+) -> float | None:
+    """Smallest h = dGM/GM that makes roll unstable at w_e/w4 = ``frequency_ratio``.
+
+    Scans h on [0, h_max] for the first unstable point, then refines the edge by Brent's method
+    on the instability margin (relative accuracy ~1e-12 in h). Returns None if roll stays stable
+    up to ``h_max``. At exact tongue tips with zero damping (R = 2/m) the answer is 0.
+
+    Notes
+    -----
+    Near w_e = 2 w4 and for small damping the result tends to 4 zeta (PHYSICS.md section 2).
+    """
+    src = "critical_gm_ratio"
+    ratio = number(frequency_ratio, "frequency ratio", src, gt=0)
+    zeta = _check_damping(damping_ratio, src)
+    h_max = number(h_max, "h_max", src, gt=0)
+    hs = np.linspace(0.0, h_max, integer(scan_points, "scan_points", src, ge=3))
+    margin = ship_form_margin(ratio, hs, zeta, settings)
+    unstable = np.flatnonzero(margin > 0)
+    if unstable.size == 0:
+        return None
+    first = unstable[0]
+    if first == 0:
+        return 0.0
+
+    def f(h):
+        return float(ship_form_margin(ratio, h, zeta, settings))
+
+    return float(brentq(f, hs[first - 1], hs[first], xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+
+
+def unstable_intervals(
+    gm_ratio: float,
+    damping_ratio: float,
+    ratio_min: float = 0.3,
+    ratio_max: float = 3.0,
+    scan_points: int = 4001,
+    settings: HillSettings = DEFAULT_SETTINGS,
+) -> list[tuple[float, float]]:
+    """Bands of w_e/w4 in [ratio_min, ratio_max] where roll is unstable, sorted.
+
+    The range is sampled uniformly in w4/w_e (the tongues sit near w4/w_e = m/2, evenly spaced
+    there). Sign changes of the instability margin bracket the band edges; every local maximum
+    of a negative margin is searched as well, so that a band thinner than the sampling (a
+    high-order tongue at small h) is found. Edges are refined by Brent's method.
+    """
+    src = "unstable_intervals"
+    h = number(gm_ratio, "h", src, ge=0)
+    zeta = _check_damping(damping_ratio, src)
+    lo = number(ratio_min, "min", src, gt=0)
+    hi = number(ratio_max, "max", src, gt=lo)
+    inv = np.linspace(1.0 / hi, 1.0 / lo, integer(scan_points, "scan_points", src, ge=16))
+    margin = ship_form_margin(1.0 / inv, h, zeta, settings)
+
+    def f(u):  # margin as a function of w4 / w_e
+        return float(ship_form_margin(1.0 / u, h, zeta, settings))
+
+    def edge(a, b):
+        return brentq(f, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+
+    edges_inv = []  # (u_left, u_right) of unstable bands in u = w4/w_e
+    start = inv[0] if margin[0] > 0 else None
+    for i in range(1, inv.size):
+        if margin[i - 1] <= 0 < margin[i]:
+            start = edge(inv[i - 1], inv[i])
+        elif margin[i - 1] > 0 >= margin[i]:
+            edges_inv.append((start, edge(inv[i - 1], inv[i])))
+            start = None
+    if start is not None:
+        edges_inv.append((start, inv[-1]))
+    # hidden thin bands: a local maximum of the margin that stays negative on the samples
+    for i in range(1, inv.size - 1):
+        if margin[i] <= 0 and margin[i] >= margin[i - 1] and margin[i] >= margin[i + 1]:
+            res = minimize_scalar(lambda u: -f(u), bounds=(inv[i - 1], inv[i + 1]), method="bounded",
+                                  options={"xatol": 1e-14})
+            if -res.fun > 0:
+                peak = float(res.x)
+                edges_inv.append((edge(inv[i - 1], peak), edge(peak, inv[i + 1])))
+    bands = sorted((1.0 / b, 1.0 / a) for a, b in edges_inv)
+    return [(float(a), float(b)) for a, b in bands]
+
+
+@dataclass(frozen=True)
+class ChartAxes:
+    """Axes of a stability chart: 'canonical' (sigma^2, epsilon of seed 002 eq. 8) or 'ship'
+    (w_e/w4, h = dGM/GM)."""
+
+    kind: str
+    x: np.ndarray
+    y: np.ndarray
+
+    @classmethod
+    def default(cls, kind: str, resolution: int = 400):
+        n = integer(resolution, "resolution", "chart", ge=8)
+        if kind == "canonical":
+            return cls(kind, np.linspace(-1.0, 20.0, n), np.linspace(0.0, 12.0, n))
+        if kind == "ship":
+            return cls(kind, np.linspace(0.3, 3.0, n), np.linspace(0.0, 1.5, n))
+        raise ShiprollInputError(f"chart axes: expected 'canonical' or 'ship', received {kind!r}")
+
+
+_AXIS_META = {
+    "canonical": (
+        ("sigma2", "sigma^2, Mathieu frequency parameter (seed 002 eq. 8a)", "1"),
+        ("epsilon", "epsilon, Mathieu excitation parameter (seed 002 eq. 8b)", "1"),
+    ),
+    "ship": (
+        ("frequency_ratio", "encounter to roll natural frequency ratio w_e/w4", "1"),
+        ("gm_ratio", "GM variation ratio h = dGM/GM", "1"),
+    ),
+}
+
+
+def stability_chart(
+    axes: ChartAxes,
+    damping_ratio: float = 0.0,
+    settings: HillSettings = DEFAULT_SETTINGS,
+    progress: Progress | None = None,
+    dlmf_orders: int = 5,
+) -> xr.Dataset:
+    """Ince-Strutt chart (seed 002 Fig. 3) by Floquet theory on every grid point.
+
+    Returns a Dataset on (y, x) with the largest Floquet multiplier and the stability verdict
+    of the damped equation and of the undamped one; in canonical axes also the DLMF transition
+    curves a_m(eps/2), b_m(eps/2) (scipy) for comparison. In canonical axes with damping the
+    damped verdict exists only for sigma^2 > 0 (a ship with GM > 0): NaN elsewhere.
+    """
+    zeta = _check_damping(damping_ratio, "chart")
+    (xname, xlong, xunits), (yname, ylong, yunits) = _AXIS_META[axes.kind]
+    xx, yy = np.meshgrid(axes.x, axes.y)
+
+    def coefficients(z):
+        if axes.kind == "canonical":
+            return canonical_coefficients(xx, yy, z)
+        return ship_form_coefficients(xx, yy, z)
+
+    def compute(z, done_offset):
+        c, p, r = coefficients(z)
+        rows = []
+        for j in range(xx.shape[0]):
+            rows.append(monodromy(c[j], p[j], r[j], settings))
+            if progress is not None:
+                progress(done_offset + j + 1, total)
+        return np.stack(rows)
+
+    total = xx.shape[0] * (2 if zeta > 0 else 1)
+    m_undamped = compute(0.0, 0)
+    m_damped = compute(zeta, xx.shape[0]) if zeta > 0 else m_undamped
+
+    def verdict(m):
+        margin = instability_margin(m)
+        return np.where(np.isfinite(margin), (margin > 0).astype(float), np.nan)
+
+    dims = (yname, xname)
+    ds = xr.Dataset(
+        {
+            "largest_multiplier": (dims, np.abs(multipliers_2x2(m_damped)[..., 0]),
+                                   {"long_name": f"largest Floquet multiplier |mu|, damping ratio {zeta}", "units": "1"}),
+            "unstable": (dims, verdict(m_damped), {"long_name": f"1 where roll is unstable, damping ratio {zeta}", "units": "1"}),
+            "largest_multiplier_undamped": (dims, np.abs(multipliers_2x2(m_undamped)[..., 0]),
+                                            {"long_name": "largest Floquet multiplier |mu|, no damping", "units": "1"}),
+            "unstable_undamped": (dims, verdict(m_undamped), {"long_name": "1 where unstable without damping", "units": "1"}),
+            "trace_undamped": (dims, m_undamped[..., 0, 0] + m_undamped[..., 1, 1],
+                               {"long_name": "trace of the undamped monodromy (|trace| = 2 on transition curves)", "units": "1"}),
+        },
+        coords={xname: coordinate(axes.x, xname, xlong, xunits), yname: coordinate(axes.y, yname, ylong, yunits)},
+        attrs=provenance("mathieu_chart", {"axes": axes.kind, "damping_ratio": zeta}, settings),
+    )
+    if axes.kind == "canonical" and dlmf_orders > 0:
+        orders = np.arange(0, dlmf_orders + 1)
+        q = axes.y / 2.0
+        a = np.array([[mathieu_a(m, qq) for qq in q] for m in orders])
+        b = np.array([[mathieu_b(m, qq) if m > 0 else np.nan for qq in q] for m in orders])
+        ds = ds.assign_coords(order=coordinate(orders, "order", "order m of the characteristic value", "1"))
+        ds["dlmf_a"] = (("order", yname), a, {"long_name": "DLMF a_m(eps/2) (scipy.special.mathieu_a)", "units": "1"})
+        ds["dlmf_b"] = (("order", yname), b, {"long_name": "DLMF b_m(eps/2) (scipy.special.mathieu_b)", "units": "1"})
+    return ds
+
+
+def threshold_curve(frequency_ratios, damping_ratio: float, h_max: float = H_MAX_DEFAULT,
+                    settings: HillSettings = DEFAULT_SETTINGS) -> xr.Dataset:
+    """Critical h = dGM/GM against w_e/w4 (NaN where stable up to ``h_max``)."""
+    ratios = np.asarray(frequency_ratios, dtype=float)
+    values = [critical_gm_ratio(r, damping_ratio, h_max, settings=settings) for r in ratios]
+    h_c = np.array([np.nan if v is None else v for v in values])
+    name = "frequency_ratio"
+    return xr.Dataset(
+        {"h_critical": (name, h_c, {"long_name": "smallest dGM/GM that makes roll unstable", "units": "1"})},
+        coords={name: coordinate(ratios, name, _AXIS_META["ship"][0][1], "1")},
+        attrs=provenance("mathieu_threshold_curve", {"damping_ratio": damping_ratio, "h_max": h_max}, settings),
+    )
+
+
+def small_damping_threshold(damping_ratio: float) -> float:
+    """The first-tongue threshold h_c -> 4 zeta at w_e = 2 w4 as zeta -> 0 (PHYSICS.md section 2)."""
+    return 4.0 * damping_ratio
+
+
+__all__ = [
+    "ChartAxes", "critical_gm_ratio", "instability_margin", "ship_form_margin", "small_damping_threshold",
+    "stability_chart", "threshold_curve", "unstable_intervals",
+]

@@ -1,0 +1,40 @@
+"""Provenance attributes carried by every Dataset that a study returns."""
+
+import dataclasses
+import datetime
+import json
+
+import numpy as np
+import xarray as xr
+
+from shiproll import __version__
+
+
+def _plain(value):
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value) if f.repr}
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    return value
+
+
+def provenance(study: str, inputs, settings) -> dict[str, str]:
+    """attrs for a result Dataset: version, study name, inputs and solver settings as JSON text."""
+    return {
+        "shiproll_version": __version__,
+        "study": study,
+        "inputs": json.dumps(_plain(inputs), sort_keys=True),
+        "solver_settings": json.dumps(_plain(settings), sort_keys=True),
+        "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+    }
+
+
+def coordinate(values, name: str, long_name: str, units: str) -> xr.DataArray:
+    """A 1-D coordinate with ``long_name`` and ``units`` attributes."""
+    return xr.DataArray(np.asarray(values), dims=name, name=name, attrs={"long_name": long_name, "units": units})
