@@ -12,80 +12,45 @@ degrees of freedom and the positions of the restored ones only (seed 002's crite
 this way: eq. 4 contains no position of sway or yaw).
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from shiproll.descriptions._checks import matrix
+from shiproll.descriptions.linear import ANTISYMMETRIC, LinearSystem
 from shiproll.errors import ShiprollInputError
 
-ANTISYMMETRIC = ("sway", "roll", "yaw")
-SYMMETRIC = ("surge", "heave", "pitch")
+
+def state_names(system: LinearSystem) -> list[str]:
+    """Names of the first-order state: all rates, then the restored positions."""
+    names = [f"{d}_rate" for d in system.dofs]
+    return names + [d for d, n in zip(system.dofs, system.neutral) if not n]
 
 
-@dataclass(frozen=True)
-class LinearMotionModel:
-    """A q'' + B q' + C q = 0 with named degrees of freedom."""
+def first_order_matrix(system: LinearSystem) -> np.ndarray:
+    """S in x' = S x, x = (q' for all dofs, q for restored dofs)."""
+    n = len(system.dofs)
+    kept = ~system.neutral
+    m = int(kept.sum())
+    inv_a = np.linalg.inv(system.mass)
+    s = np.zeros((n + m, n + m))
+    s[:n, :n] = -inv_a @ system.damping
+    s[:n, n:] = -inv_a @ system.stiffness[:, kept]
+    s[n:, :n] = np.eye(n)[kept]
+    return s
 
-    mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    dofs: tuple[str, ...]
 
-    def __post_init__(self):
-        a = matrix(self.mass, "mass", "LinearMotionModel")
-        b = matrix(self.damping, "damping", "LinearMotionModel")
-        c = matrix(self.stiffness, "stiffness", "LinearMotionModel")
-        if not (a.shape == b.shape == c.shape):
-            raise ShiprollInputError(
-                f"LinearMotionModel: mass, damping and stiffness must have one shape, received {a.shape}, {b.shape}, {c.shape}"
-            )
-        if len(self.dofs) != a.shape[0]:
-            raise ShiprollInputError(f"LinearMotionModel: dofs: expected {a.shape[0]} names, received {list(self.dofs)}")
-        if abs(np.linalg.det(a)) < 1e-12 * max(1.0, np.abs(a).max()) ** a.shape[0]:
-            raise ShiprollInputError("LinearMotionModel: mass: expected an invertible inertia matrix, received a singular one")
-        object.__setattr__(self, "mass", a)
-        object.__setattr__(self, "damping", b)
-        object.__setattr__(self, "stiffness", c)
-        object.__setattr__(self, "dofs", tuple(self.dofs))
+def characteristic_polynomial(system: LinearSystem) -> np.ndarray:
+    """Coefficients 1, a1, ..., a_N of det(lambda I - S) by Faddeev-LeVerrier.
 
-    @property
-    def neutral(self) -> np.ndarray:
-        """Boolean mask of degrees of freedom with no restoring (zero row and column of C)."""
-        c = self.stiffness
-        return np.all(c == 0, axis=0) & np.all(c == 0, axis=1)
-
-    def state_names(self) -> list[str]:
-        names = [f"{d}_rate" for d in self.dofs]
-        names += [d for d, n in zip(self.dofs, self.neutral) if not n]
-        return names
-
-    def first_order_matrix(self) -> np.ndarray:
-        """S in x' = S x, x = (q' for all dofs, q for restored dofs)."""
-        n = len(self.dofs)
-        kept = ~self.neutral
-        m = int(kept.sum())
-        inv_a = np.linalg.inv(self.mass)
-        s = np.zeros((n + m, n + m))
-        s[:n, :n] = -inv_a @ self.damping
-        s[:n, n:] = -inv_a @ self.stiffness[:, kept]
-        s[n:, :n] = np.eye(n)[kept]
-        return s
-
-    def characteristic_polynomial(self) -> np.ndarray:
-        """Coefficients a0 = 1, a1, ..., a_N of det(lambda I - S) by Faddeev-LeVerrier.
-
-        Independent of the eigenvalue solver, so that the Routh-Hurwitz route is a true second route.
-        """
-        s = self.first_order_matrix()
-        size = s.shape[0]
-        coeffs = [1.0]
-        m = np.zeros_like(s)
-        identity = np.eye(size)
-        for k in range(1, size + 1):
-            m = s @ m + coeffs[-1] * identity
-            coeffs.append(-np.trace(s @ m) / k)
-        return np.array(coeffs)
+    Independent of the eigenvalue solver, so that the Routh-Hurwitz route is a true second route.
+    """
+    s = first_order_matrix(system)
+    size = s.shape[0]
+    coeffs = [1.0]
+    m = np.zeros_like(s)
+    identity = np.eye(size)
+    for k in range(1, size + 1):
+        m = s @ m + coeffs[-1] * identity
+        coeffs.append(-np.trace(s @ m) / k)
+    return np.array(coeffs)
 
 
 def antisymmetric_matrices(
@@ -112,7 +77,7 @@ def antisymmetric_matrices(
     return a, b, c
 
 
-def printed_criteria(model: LinearMotionModel) -> dict[str, float]:
+def printed_criteria(system: LinearSystem) -> dict[str, float]:
     """The criteria printed in seed 002 for the antisymmetric set, from the matrix entries.
 
     With B = [[-Y_v, ., m U - Y_r], [., ., .], [-N_v, ., -N_r]] and C[roll, roll] = Delta GM:
@@ -125,9 +90,9 @@ def printed_criteria(model: LinearMotionModel) -> dict[str, float]:
     are necessary conditions. The full Routh-Hurwitz test adds the conditions on the other
     coefficients, which the usual positive hydrodynamic damping satisfies.
     """
-    if tuple(model.dofs) != ANTISYMMETRIC:
-        raise ShiprollInputError(f"printed criteria need dofs {list(ANTISYMMETRIC)}, received {list(model.dofs)}")
-    b, c = model.damping, model.stiffness
+    if tuple(system.dofs) != ANTISYMMETRIC:
+        raise ShiprollInputError(f"printed criteria need dofs {list(ANTISYMMETRIC)}, received {list(system.dofs)}")
+    b, c = system.damping, system.stiffness
     directional = b[0, 0] * b[2, 2] - b[2, 0] * b[0, 2]
     return {
         "directional_eq4": float(directional),

@@ -20,7 +20,7 @@ from scipy.special import mathieu_a, mathieu_b
 
 from shiproll.descriptions._checks import integer, number
 from shiproll.errors import ShiprollInputError
-from shiproll.models.mathieu import canonical_coefficients, ship_form_coefficients
+from shiproll.models.mathieu import canonical_coefficients, mathieu_parameters, ship_form_coefficients
 from shiproll.solvers.hill import DEFAULT_SETTINGS, HillSettings, monodromy, multipliers_2x2
 from shiproll.studies.provenance import coordinate, provenance
 
@@ -250,5 +250,30 @@ def small_damping_threshold(damping_ratio: float) -> float:
 
 __all__ = [
     "ChartAxes", "critical_gm_ratio", "instability_margin", "ship_form_margin", "small_damping_threshold",
-    "stability_chart", "threshold_curve", "unstable_intervals",
+    "ship_mathieu_point", "stability_chart", "threshold_curve", "unstable_intervals",
 ]
+
+
+def ship_mathieu_point(ship, delta_gm: float, encounter_frequency: float,
+                       settings: HillSettings = DEFAULT_SETTINGS) -> dict:
+    """Seed 002 eqs. 7-8c for one ship and sea, with the Floquet verdict at that point.
+
+    Returns a dict with sigma2, epsilon, (a, q) of DLMF, omega_4, zeta, h, w_e/w4, the largest
+    multiplier, ``unstable`` and the critical h at this frequency ratio. A ship with GM <= 0 is
+    reported as statically unstable (seed 002 eq. 5) with no Mathieu parameters.
+    """
+    if not ship.statically_stable:
+        return {"statically_stable": False, "gm": ship.gm, "unstable": True,
+                "message": f"GM = {ship.gm} m <= 0: statically unstable in roll (seed 002 eq. 5)"}
+    p = mathieu_parameters(ship, delta_gm, encounter_frequency)
+    coeffs = ship_form_coefficients(p.frequency_ratio, p.gm_ratio, p.damping_ratio)
+    m = monodromy(*coeffs, settings)
+    return {
+        "statically_stable": True,
+        "sigma2": p.sigma2, "epsilon": p.epsilon, "dlmf_a": p.dlmf[0], "dlmf_q": p.dlmf[1],
+        "natural_frequency": p.natural_frequency, "damping_ratio": p.damping_ratio,
+        "gm_ratio": p.gm_ratio, "frequency_ratio": p.frequency_ratio, "encounter_frequency": p.encounter_frequency,
+        "largest_multiplier": float(np.abs(multipliers_2x2(m)[0])),
+        "unstable": bool(instability_margin(m) > 0),
+        "h_critical": critical_gm_ratio(p.frequency_ratio, p.damping_ratio, settings=settings),
+    }

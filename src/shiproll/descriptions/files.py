@@ -1,0 +1,191 @@
+"""Input files: TOML study files and CSV tables, validated into descriptions.
+
+Every message names the file, the key, what was expected and what was received. Units at this
+boundary are those in the key names' documentation (``*_deg`` in degrees, ``speed_kn`` in knots);
+everything past it is SI and radians.
+
+Sections of a study file (all optional, unknown sections and keys are errors):
+
+[ship]       displacement [kg], gm [m], roll_inertia [kg m^2] | roll_radius_of_gyration [m],
+             added_roll_inertia [kg m^2] | added_inertia_fraction [-],
+             roll_damping [N m s/rad] | roll_damping_ratio [-], quadratic_roll_damping [N m s^2/rad^2],
+             c3 [-], c5 [-] | gz_table (CSV path, columns heel_deg, gz [m]), name
+[waves]      frequency [rad/s] | period [s] | length [m], amplitude [m], heading_deg (180 = head seas),
+             speed [m/s] | speed_kn [kn], effective_slope_factor [-]
+[parametric] delta_gm [m], phase_deg
+[linear]     set = "antisymmetric" | "symmetric", mass, damping, stiffness (square matrices, SI)
+[simulation] duration [s], initial_heel_deg, initial_rate_deg_s, samples
+"""
+
+import csv
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from shiproll.descriptions._checks import exactly_one, integer, no_unknown_keys, number
+from shiproll.descriptions.linear import LinearSystem
+from shiproll.descriptions.ship import GZTable, RollShip
+from shiproll.descriptions.waves import GRAVITY, RegularWave
+from shiproll.errors import ShiprollInputError
+
+KNOT = 1852.0 / 3600.0  # [m/s]
+
+SHIP_KEYS = {"displacement", "gm", "roll_inertia", "roll_radius_of_gyration", "added_roll_inertia",
+             "added_inertia_fraction", "roll_damping", "roll_damping_ratio", "quadratic_roll_damping",
+             "c3", "c5", "gz_table", "name"}
+WAVE_KEYS = {"frequency", "period", "length", "amplitude", "heading_deg", "speed", "speed_kn", "effective_slope_factor"}
+PARAMETRIC_KEYS = {"delta_gm", "phase_deg"}
+LINEAR_KEYS = {"set", "mass", "damping", "stiffness"}
+SIMULATION_KEYS = {"duration", "initial_heel_deg", "initial_rate_deg_s", "samples"}
+SECTIONS = {"ship": SHIP_KEYS, "waves": WAVE_KEYS, "parametric": PARAMETRIC_KEYS, "linear": LINEAR_KEYS,
+            "simulation": SIMULATION_KEYS}
+
+
+@dataclass(frozen=True)
+class WaveInput:
+    wave: RegularWave
+    effective_slope_factor: float = 1.0
+
+
+@dataclass(frozen=True)
+class Parametric:
+    """GM variation dGM cos(w_e t + phase) [m, rad] (seed 002 eq. 7)."""
+
+    delta_gm: float
+    phase: float = 0.0
+
+
+@dataclass(frozen=True)
+class Simulation:
+    duration: float = 120.0
+    initial_heel: float = math.radians(2.0)
+    initial_rate: float = 0.0
+    samples: int = 4001
+
+
+@dataclass(frozen=True)
+class StudyFile:
+    """The validated contents of a study file; sections not given are None."""
+
+    path: Path
+    ship: RollShip | None = None
+    waves: WaveInput | None = None
+    parametric: Parametric | None = None
+    linear: LinearSystem | None = None
+    simulation: Simulation = Simulation()
+
+    def require(self, section: str):
+        value = getattr(self, section)
+        if value is None:
+            raise ShiprollInputError(f"{self.path}: missing section [{section}]")
+        return value
+
+
+def read_toml(path) -> dict:
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ShiprollInputError(f"{path}: file not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ShiprollInputError(f"{path}: not valid TOML: {exc}") from None
+    except (IsADirectoryError, PermissionError) as exc:
+        raise ShiprollInputError(f"{path}: cannot be read: {exc.strerror}") from None
+
+
+def read_gz_table(path) -> GZTable:
+    """CSV with a header and columns ``heel_deg`` [deg] and ``gz`` [m]."""
+    path = Path(path)
+    try:
+        with path.open(newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except FileNotFoundError:
+        raise ShiprollInputError(f"{path}: file not found") from None
+    if not rows or not {"heel_deg", "gz"} <= set(rows[0]):
+        found = sorted(rows[0]) if rows else []
+        raise ShiprollInputError(f"{path}: expected columns heel_deg, gz; received {found}")
+    try:
+        heel = np.array([float(r["heel_deg"]) for r in rows])
+        gz = np.array([float(r["gz"]) for r in rows])
+    except (TypeError, ValueError) as exc:
+        raise ShiprollInputError(f"{path}: expected numbers in heel_deg and gz: {exc}") from None
+    return GZTable(np.radians(heel), gz, source=str(path))
+
+
+def _section(data: dict, name: str, path: Path) -> dict | None:
+    value = data.get(name)
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise ShiprollInputError(f"{path}: [{name}] must be a table, received {value!r}")
+    no_unknown_keys(value, SECTIONS[name], f"{path} [{name}]")
+    return value
+
+
+def ship_from_mapping(m: dict, source: str, base_dir: Path = Path(".")) -> RollShip:
+    table = None
+    if "gz_table" in m:
+        if "c3" in m or "c5" in m:
+            raise ShiprollInputError(f"{source}: give either c3/c5 or gz_table, received both")
+        if not isinstance(m["gz_table"], str):
+            raise ShiprollInputError(f"{source}: gz_table: expected a CSV path, received {m['gz_table']!r}")
+        table = read_gz_table(base_dir / m["gz_table"])
+    for key in ("displacement", "gm"):
+        if key not in m:
+            raise ShiprollInputError(f"{source}: missing key {key!r}")
+    kwargs = {k: v for k, v in m.items() if k not in ("gz_table",)}
+    name = kwargs.pop("name", "ship")
+    if not isinstance(name, str):
+        raise ShiprollInputError(f"{source}: name: expected text, received {name!r}")
+    return RollShip.from_particulars(**kwargs, gz_table=table, name=name, source=source)
+
+
+def waves_from_mapping(m: dict, source: str) -> WaveInput:
+    which = exactly_one(m, ("frequency", "period", "length"), source)
+    if which == "frequency":
+        omega = number(m["frequency"], "frequency", source, gt=0)
+    elif which == "period":
+        omega = 2 * math.pi / number(m["period"], "period", source, gt=0)
+    else:
+        omega = math.sqrt(GRAVITY * 2 * math.pi / number(m["length"], "length", source, gt=0))
+    speed_key = exactly_one(m, ("speed", "speed_kn"), source, required=False)
+    speed = 0.0 if speed_key is None else number(m[speed_key], speed_key, source, ge=0) * (KNOT if speed_key == "speed_kn" else 1.0)
+    heading = math.radians(number(m.get("heading_deg", 180.0), "heading_deg", source))
+    wave = RegularWave(frequency=omega, amplitude=number(m.get("amplitude", 0.0), "amplitude", source, ge=0),
+                       heading=heading, speed=speed)
+    return WaveInput(wave, number(m.get("effective_slope_factor", 1.0), "effective_slope_factor", source, ge=0))
+
+
+def load_study(path) -> StudyFile:
+    """Read and validate a study file (see the module docstring for its sections and keys)."""
+    path = Path(path)
+    data = read_toml(path)
+    unknown = sorted(set(data) - set(SECTIONS))
+    if unknown:
+        raise ShiprollInputError(f"{path}: unknown section [{unknown[0]}]; expected one of {sorted(SECTIONS)}")
+    out = {"path": path}
+    if (m := _section(data, "ship", path)) is not None:
+        out["ship"] = ship_from_mapping(m, f"{path} [ship]", path.parent)
+    if (m := _section(data, "waves", path)) is not None:
+        out["waves"] = waves_from_mapping(m, f"{path} [waves]")
+    if (m := _section(data, "parametric", path)) is not None:
+        src = f"{path} [parametric]"
+        if "delta_gm" not in m:
+            raise ShiprollInputError(f"{src}: missing key 'delta_gm'")
+        out["parametric"] = Parametric(number(m["delta_gm"], "delta_gm", src, ge=0),
+                                       math.radians(number(m.get("phase_deg", 0.0), "phase_deg", src)))
+    if (m := _section(data, "linear", path)) is not None:
+        out["linear"] = LinearSystem.from_mapping(m, f"{path} [linear]")
+    if (m := _section(data, "simulation", path)) is not None:
+        src = f"{path} [simulation]"
+        out["simulation"] = Simulation(
+            duration=number(m.get("duration", 120.0), "duration", src, gt=0),
+            initial_heel=math.radians(number(m.get("initial_heel_deg", 2.0), "initial_heel_deg", src)),
+            initial_rate=math.radians(number(m.get("initial_rate_deg_s", 0.0), "initial_rate_deg_s", src)),
+            samples=integer(m.get("samples", 4001), "samples", src, ge=10),
+        )
+    return StudyFile(**out)

@@ -1,0 +1,1 @@
+"""Interfaces: the command line, files (NetCDF, CSV, JSON) and figures."""

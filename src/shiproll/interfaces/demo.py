@@ -1,0 +1,96 @@
+"""``shiproll demo``: the main studies on the bundled trawler-like ship, as figures and data."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from shiproll.descriptions.files import load_study
+from shiproll.descriptions.presets import preset_path
+from shiproll.interfaces import figures
+from shiproll.interfaces.output import to_json, write_netcdf
+from shiproll.models.roll import NonlinearRollModel, RollExcitation, beam_sea_excitation
+from shiproll.studies.linear_stability import linear_stability
+from shiproll.studies.mathieu import ChartAxes, ship_mathieu_point, stability_chart, threshold_curve
+from shiproll.studies.roll import response_curve, simulate_roll
+
+
+def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, str]]:
+    """Write the demo's files into ``out_dir``; returns (path, description) pairs."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+
+    def keep(path, what):
+        written.append((Path(path), what))
+
+    study = load_study(preset_path("trawler"))
+    ship, waves, parametric = study.ship, study.waves, study.parametric
+    zeta = ship.damping_ratio
+    w4 = ship.natural_frequency
+
+    # seed 002 Fig. 3, with the trawler's damping
+    resolution = 120 if quick else 400
+    bar = progress("Fig. 3 chart") if progress else None
+    with bar if bar else _nullcontext() as cb:
+        chart = stability_chart(ChartAxes.default("canonical", resolution), zeta, progress=cb)
+    keep(figures.mathieu_chart(chart, out / "fig3_mathieu_chart.png"), f"seed 002 Fig. 3, damping ratio {zeta:.3f}")
+    keep(write_netcdf(chart, out / "fig3_mathieu_chart.nc"), "the chart as NetCDF")
+    ship_chart = stability_chart(ChartAxes.default("ship", resolution // 2), zeta)
+    keep(figures.mathieu_chart(ship_chart, out / "chart_ship_axes.png"), "the same chart in ship terms (w_e/w4, dGM/GM)")
+
+    ratios = np.linspace(0.4, 3.0, 60 if quick else 200)
+    curve = threshold_curve(ratios, zeta)
+    keep(figures.threshold_curve(curve, out / "threshold_curve.png"), "critical dGM/GM against w_e/w4")
+    keep(write_netcdf(curve, out / "threshold_curve.nc"), "the threshold curve as NetCDF")
+
+    # seed 002 Fig. 5a/5b: same GM variation, tuned (w_e = 2 w4) and detuned (w_e = 1.5 w4)
+    histories = []
+    for label, ratio in (("5a", 2.0), ("5b", 1.5)):
+        model = NonlinearRollModel(ship, RollExcitation(delta_gm=parametric.delta_gm, gm_frequency=ratio * w4))
+        ds = simulate_roll(model, study.simulation.duration, study.simulation.initial_heel)
+        histories.append(ds)
+        keep(write_netcdf(ds, out / f"fig{label}_roll.nc"), f"Fig. {label} time history (w_e/w4 = {ratio})")
+    keep(figures.roll_histories(
+        histories, [f"Fig. 5a: w_e/w4 = 2.0, dGM/GM = {parametric.delta_gm / ship.gm:.2f}",
+                    f"Fig. 5b: w_e/w4 = 1.5, dGM/GM = {parametric.delta_gm / ship.gm:.2f}"],
+        out / "fig5_roll_histories.png", f"{ship.name}: parametric roll from 2 deg heel"),
+        "seed 002 Fig. 5a (growing) and 5b (decaying)")
+
+    # steady roll in beam seas, with Floquet stability of each response
+    wave = waves.wave
+
+    def beam_model(frequency):
+        from dataclasses import replace
+
+        return NonlinearRollModel(ship, beam_sea_excitation(ship, replace(wave, frequency=frequency, heading=math.pi / 2,
+                                                                           amplitude=0.4)))
+
+    freqs = np.linspace(0.55 * w4, 1.25 * w4, 10 if quick else 24)
+    response = response_curve(beam_model, freqs, transient_periods=25 if quick else 40)
+    keep(figures.response_curve(response, out / "beam_sea_response.png"), "steady roll in beam seas (A_w = 0.4 m)")
+    keep(write_netcdf(response, out / "beam_sea_response.nc"), "the response curve as NetCDF")
+
+    summary = {
+        "ship": ship.name,
+        "natural_frequency": w4,
+        "damping_ratio": zeta,
+        "mathieu_point": ship_mathieu_point(ship, parametric.delta_gm, abs(wave.encounter_frequency)),
+        "fig5a_status": histories[0].attrs["status"],
+        "fig5a_max_roll_deg": float(np.degrees(np.abs(histories[0]["roll"]).max())),
+        "fig5b_max_roll_deg_last_third": float(np.degrees(np.abs(histories[1]["roll"][-len(histories[1]["time"]) // 3:]).max())),
+    }
+    lin = linear_stability(load_study(preset_path("antisymmetric-example")).linear)
+    summary["linear_antisymmetric_example"] = {k: lin.attrs[k] for k in lin.attrs if k.startswith("stable") or k.endswith(("eq4", "eq5", "eq6"))}
+    path = out / "summary.json"
+    path.write_text(to_json(summary) + "\n")
+    keep(path, "numbers behind the figures (JSON)")
+    return written
+
+
+class _nullcontext:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
