@@ -102,34 +102,70 @@ def unstable_intervals(
     lo = number(ratio_min, "min", src, gt=0)
     hi = number(ratio_max, "max", src, gt=lo)
     inv = np.linspace(1.0 / hi, 1.0 / lo, integer(scan_points, "scan_points", src, ge=16))
-    margin = ship_form_margin(1.0 / inv, h, zeta, settings)
+    bands = _unstable_bands(lambda u: ship_form_margin(1.0 / np.asarray(u), h, zeta, settings), inv)
+    return sorted((float(1.0 / b), float(1.0 / a)) for a, b in bands)
 
-    def f(u):  # margin as a function of w4 / w_e
-        return float(ship_form_margin(1.0 / u, h, zeta, settings))
+
+def _unstable_bands(margin_of, grid: np.ndarray) -> list[tuple[float, float]]:
+    """Intervals of ``grid``'s range where the vectorised ``margin_of`` is positive.
+
+    Sign changes between samples bracket the edges; every local maximum of a negative margin is
+    searched as well, so that a band thinner than the sampling (a high-order tongue at small
+    excitation) is found. Edges are refined by Brent's method to near machine precision.
+    """
+    margin = margin_of(grid)
+
+    def f(u):
+        return float(margin_of(u))
 
     def edge(a, b):
         return brentq(f, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
 
-    edges_inv = []  # (u_left, u_right) of unstable bands in u = w4/w_e
-    start = inv[0] if margin[0] > 0 else None
-    for i in range(1, inv.size):
+    bands = []
+    start = grid[0] if margin[0] > 0 else None
+    for i in range(1, grid.size):
         if margin[i - 1] <= 0 < margin[i]:
-            start = edge(inv[i - 1], inv[i])
+            start = edge(grid[i - 1], grid[i])
         elif margin[i - 1] > 0 >= margin[i]:
-            edges_inv.append((start, edge(inv[i - 1], inv[i])))
+            bands.append((start, edge(grid[i - 1], grid[i])))
             start = None
     if start is not None:
-        edges_inv.append((start, inv[-1]))
-    # hidden thin bands: a local maximum of the margin that stays negative on the samples
-    for i in range(1, inv.size - 1):
+        bands.append((start, grid[-1]))
+    for i in range(1, grid.size - 1):
         if margin[i] <= 0 and margin[i] >= margin[i - 1] and margin[i] >= margin[i + 1]:
-            res = minimize_scalar(lambda u: -f(u), bounds=(inv[i - 1], inv[i + 1]), method="bounded",
+            res = minimize_scalar(lambda u: -f(u), bounds=(grid[i - 1], grid[i + 1]), method="bounded",
                                   options={"xatol": 1e-14})
             if -res.fun > 0:
                 peak = float(res.x)
-                edges_inv.append((edge(inv[i - 1], peak), edge(peak, inv[i + 1])))
-    bands = sorted((1.0 / b, 1.0 / a) for a, b in edges_inv)
-    return [(float(a), float(b)) for a, b in bands]
+                bands.append((edge(grid[i - 1], peak), edge(peak, grid[i + 1])))
+    return sorted((float(a), float(b)) for a, b in bands)
+
+
+def transition_values(epsilon: float, max_order: int = 4, points_per_order: int = 2000,
+                      settings: HillSettings = DEFAULT_SETTINGS) -> np.ndarray:
+    """Undamped transition curves at one epsilon, by Floquet theory (independent of DLMF routines).
+
+    Returns an array of shape (max_order + 1, 2): row 0 is (NaN, a_0), the upper edge of the
+    region of instability below the first stable band; row m >= 1 holds the lower and upper
+    sigma^2 of the m-th tongue, i.e. sorted (a_m(eps/2), b_m(eps/2)) in DLMF terms
+    (w'' + (a - 2q cos 2z) w = 0 with a = sigma^2, q = -eps/2; the sets for +q and -q coincide).
+    """
+    eps = number(epsilon, "epsilon", "transition_values", ge=0)
+    order = integer(max_order, "max_order", "transition_values", ge=0)
+    lower = -eps - 1.0  # sigma^2 + eps cos 2 tau < 0 everywhere: surely unstable
+    upper = (order + 1.0) ** 2 + eps + 1.0
+    grid = np.linspace(lower, upper, points_per_order * (order + 2))
+    bands = _unstable_bands(lambda s2: instability_margin(monodromy(*canonical_coefficients(s2, eps), settings)), grid)
+    out = np.full((order + 1, 2), np.nan)
+    out[0, 1] = bands[0][1]
+    for m in range(1, order + 1):
+        if m < len(bands):
+            out[m] = bands[m]
+        elif eps == 0.0:
+            out[m] = (m * m, m * m)  # tongues close to points at eps = 0
+    if eps == 0.0:
+        out[0, 1] = 0.0
+    return out
 
 
 @dataclass(frozen=True)
@@ -250,7 +286,7 @@ def small_damping_threshold(damping_ratio: float) -> float:
 
 __all__ = [
     "ChartAxes", "critical_gm_ratio", "instability_margin", "ship_form_margin", "small_damping_threshold",
-    "ship_mathieu_point", "stability_chart", "threshold_curve", "unstable_intervals",
+    "ship_mathieu_point", "stability_chart", "threshold_curve", "transition_values", "unstable_intervals",
 ]
 
 
