@@ -267,7 +267,7 @@ def roll_simulate(file, preset, excitation, duration, initial_heel_deg, as_json,
     ds = simulate_roll(_model(study, excitation), duration, heel, sim.initial_rate, sim.samples)
     if out:
         write_result(ds, out, figures.roll_history)
-    roll_deg = [math.degrees(x) for x in ds["roll"].values]
+    roll_deg = [math.degrees(x) for x in ds["roll_angle"].values]
     _emit({"status": ds.attrs["status"], "message": ds.attrs["message"], "capsize_time": ds.attrs["capsize_time"],
            "max_abs_roll_deg": max(abs(x) for x in roll_deg), "final_time": float(ds["time"][-1]),
            "out": str(out) if out else None}, as_json)

@@ -77,8 +77,8 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
         "damping_ratio": zeta,
         "mathieu_point": ship_mathieu_point(ship, parametric.delta_gm, abs(wave.encounter_frequency)),
         "fig5a_status": histories[0].attrs["status"],
-        "fig5a_max_roll_deg": float(np.degrees(np.abs(histories[0]["roll"]).max())),
-        "fig5b_max_roll_deg_last_third": float(np.degrees(np.abs(histories[1]["roll"][-len(histories[1]["time"]) // 3:]).max())),
+        "fig5a_max_roll_deg": float(np.degrees(np.abs(histories[0]["roll_angle"]).max())),
+        "fig5b_max_roll_deg_last_third": float(np.degrees(np.abs(histories[1]["roll_angle"][-len(histories[1]["time"]) // 3:]).max())),
     }
     lin = linear_stability(load_study(preset_path("antisymmetric-example")).linear)
     summary["linear_antisymmetric_example"] = {k: lin.attrs[k] for k in lin.attrs if k.startswith("stable") or k.endswith(("eq4", "eq5", "eq6"))}

@@ -54,7 +54,7 @@ def roll_histories(datasets, labels, path, title):
     """Seed 002 Fig. 5a/5b: roll time histories (degrees)."""
     fig, axes = plt.subplots(len(datasets), 1, figsize=(8, 2.6 * len(datasets)), sharex=True, squeeze=False)
     for ax, ds, label in zip(axes[:, 0], datasets, labels):
-        ax.plot(ds["time"], np.degrees(ds["roll"]), "k-", lw=1)
+        ax.plot(ds["time"], np.degrees(ds["roll_angle"]), "k-", lw=1)
         status = ds.attrs.get("status", "")
         ax.set_title(f"{label} ({status})", fontsize=9)
         ax.set_ylabel("roll [deg]")

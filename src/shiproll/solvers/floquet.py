@@ -11,6 +11,7 @@ model's own where it has one, else central finite differences. Periodic solution
 Jacobian. Autonomous limit cycles (unknown period) are not handled here.
 """
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -167,7 +168,12 @@ def find_periodic_orbit(
     """
     y = np.asarray(y_guess, dtype=float).copy()
     n = y.size
-    monodromy, y_end = monodromy_matrix(rhs, period, y, t0, jac, settings)
+    try:
+        monodromy, y_end = monodromy_matrix(rhs, period, y, t0, jac, settings)
+    except FloatingPointError as exc:  # the guess runs away (a capsize, say): a recorded outcome
+        nan = np.full((n, n), np.nan)
+        return PeriodicOrbit(y, float(t0), float(period), FloquetResult(np.full(n, np.nan + 0j), nan, float(period)),
+                             False, 0, math.inf, f"no orbit from this guess: {exc}")
     residual_vec = y_end - y
     residual = float(np.max(np.abs(residual_vec)) / max(1.0, np.max(np.abs(y))))
     iterations = 0

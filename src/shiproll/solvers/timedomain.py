@@ -55,6 +55,10 @@ def simulate(
     ``capsize_angle`` [rad] ends the run when |y[angle_index]| reaches it (a recorded outcome).
     """
     events = None
+    y0 = np.asarray(y0, float)
+    if capsize_angle is not None and abs(y0[angle_index]) >= capsize_angle:
+        message = f"capsized at the start (|angle| {abs(y0[angle_index]):.4f} >= {capsize_angle:.4f} rad)"
+        return TimeHistory(np.array([t_span[0]]), y0[:, None], CAPSIZED, message, float(t_span[0]), 0)
     if capsize_angle is not None:
 
         def capsize(t, y):
@@ -66,7 +70,7 @@ def simulate(
     options = {"jac": jac} if jac is not None and settings.method in ("Radau", "BDF", "LSODA") else {}
     with np.errstate(over="ignore", invalid="ignore"):
         sol = solve_ivp(
-            rhs, t_span, np.asarray(y0, float), method=settings.method, t_eval=t_eval, events=events,
+            rhs, t_span, y0, method=settings.method, t_eval=t_eval, events=events,
             rtol=settings.rtol, atol=settings.atol, max_step=max_step, **options,
         )
     event_time = None

@@ -53,7 +53,7 @@ def simulate_roll(
                  capsize_time=history.event_time if history.event_time is not None else math.nan,
                  capsize_angle=angle if angle is not None else math.nan)
     return xr.Dataset(
-        {"roll": ("time", history.y[0], {"long_name": "roll angle", "units": "rad"}),
+        {"roll_angle": ("time", history.y[0], {"long_name": "roll angle", "units": "rad"}),
          "roll_rate": ("time", history.y[1], {"long_name": "roll rate", "units": "rad/s"})},
         coords={"time": time}, attrs=attrs,
     )
