@@ -14,10 +14,23 @@ from shiproll import __version__
 from shiproll.descriptions.files import load_study
 from shiproll.descriptions.presets import preset_path
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces import figures
-from shiproll.interfaces.output import check_out_path, to_json, write_result
+from shiproll.interfaces.jsonout import to_json
 
 FLOAT = click.FLOAT
+
+
+def check_out_path(path):
+    from shiproll.interfaces.output import check_out_path as check
+
+    return check(path)
+
+
+def write_result(ds, path, figure_name=None):
+    """Write by suffix; ``figure_name`` names the drawing in ``shiproll.interfaces.figures``."""
+    from shiproll.interfaces import figures
+    from shiproll.interfaces.output import write_result as write
+
+    return write(ds, path, getattr(figures, figure_name) if figure_name else None)
 
 
 def _emit(summary: dict, as_json: bool, text_lines=None):
@@ -176,7 +189,7 @@ def mathieu_chart(damping_ratio, axes, resolution, as_json, out):
     with _progress_factory()("Floquet chart") as progress:
         ds = stability_chart(grid, damping_ratio, progress=progress)
     if out:
-        write_result(ds, out, figures.mathieu_chart)
+        write_result(ds, out, "mathieu_chart")
     unstable = float(ds["unstable"].mean(skipna=True))
     _emit({"axes": axes, "damping_ratio": damping_ratio, "shape": list(ds["unstable"].shape),
            "unstable_fraction": unstable, "out": str(out) if out else None}, as_json)
@@ -266,7 +279,7 @@ def roll_simulate(file, preset, excitation, duration, initial_heel_deg, as_json,
     heel = math.radians(_finite(initial_heel_deg, "--initial-heel-deg")) if initial_heel_deg is not None else sim.initial_heel
     ds = simulate_roll(_model(study, excitation), duration, heel, sim.initial_rate, sim.samples)
     if out:
-        write_result(ds, out, figures.roll_history)
+        write_result(ds, out, "roll_history")
     roll_deg = [math.degrees(x) for x in ds["roll_angle"].values]
     _emit({"status": ds.attrs["status"], "message": ds.attrs["message"], "capsize_time": ds.attrs["capsize_time"],
            "max_abs_roll_deg": max(abs(x) for x in roll_deg), "final_time": float(ds["time"][-1]),

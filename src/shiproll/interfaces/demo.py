@@ -8,7 +8,8 @@ import numpy as np
 from shiproll.descriptions.files import load_study
 from shiproll.descriptions.presets import preset_path
 from shiproll.interfaces import figures
-from shiproll.interfaces.output import to_json, write_netcdf
+from shiproll.interfaces.jsonout import to_json
+from shiproll.interfaces.output import write_netcdf
 from shiproll.models.roll import NonlinearRollModel, RollExcitation, beam_sea_excitation
 from shiproll.studies.linear_stability import linear_stability
 from shiproll.studies.mathieu import ChartAxes, ship_mathieu_point, stability_chart, threshold_curve

@@ -1,10 +1,7 @@
 """Writing study results: NetCDF, CSV (tabular data) and PNG, chosen by the file suffix."""
 
-import json
-import math
 from pathlib import Path
 
-import numpy as np
 import xarray as xr
 
 from shiproll.errors import ShiprollInputError
@@ -58,25 +55,3 @@ def write_result(ds: xr.Dataset, path, figure=None) -> Path:
         raise ShiprollInputError(f"--out: this command writes no figure; use .nc or .csv, received {str(path)!r}")
     figure(ds, path)
     return path
-
-
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, (np.floating, float)):
-        value = float(value)
-        return value if math.isfinite(value) else None
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
-def to_json(summary: dict) -> str:
-    """JSON text of a summary; NaN and inf become null."""
-    return json.dumps(_jsonable(summary), indent=2, allow_nan=False)
