@@ -65,11 +65,11 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
         from dataclasses import replace
 
         return NonlinearRollModel(ship, beam_sea_excitation(ship, replace(wave, frequency=frequency, heading=math.pi / 2,
-                                                                           amplitude=0.4)))
+                                                                           amplitude=1.0)))
 
     freqs = np.linspace(0.55 * w4, 1.25 * w4, 10 if quick else 24)
     response = response_curve(beam_model, freqs, transient_periods=25 if quick else 40)
-    keep(figures.response_curve(response, out / "beam_sea_response.png"), "steady roll in beam seas (A_w = 0.4 m)")
+    keep(figures.response_curve(response, out / "beam_sea_response.png"), "steady roll in beam seas (A_w = 1.0 m), swept up and down")
     keep(write_netcdf(response, out / "beam_sea_response.nc"), "the response curve as NetCDF")
 
     summary = {

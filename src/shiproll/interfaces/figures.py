@@ -1,6 +1,6 @@
 """Figures of the seed papers, drawn from result Datasets (matplotlib, no display needed)."""
 
-import math
+import json
 
 import matplotlib
 
@@ -26,7 +26,7 @@ def mathieu_chart(ds, path):
         ax.contourf(x, y, np.isnan(verdict).astype(float), levels=[0.5, 1.5], colors=["0.85"])
     trace = ds["trace_undamped"].values
     ax.contour(x, y, np.abs(trace), levels=[2.0], colors="k", linewidths=1.0)
-    zeta = ds.attrs.get("inputs", "")
+    zeta = json.loads(ds.attrs["inputs"])["damping_ratio"]
     if "dlmf_a" in ds:
         for name, style in (("dlmf_a", "--"), ("dlmf_b", ":")):
             for m in ds["order"].values:
@@ -36,7 +36,8 @@ def mathieu_chart(ds, path):
     ax.set_ylabel(ds[yname].attrs["long_name"])
     ax.set_title("Mathieu stability chart: shaded = unstable with damping, black = undamped transition curves"
                  + ("\nblue = DLMF a_m (dashed), b_m (dotted)" if "dlmf_a" in ds else ""), fontsize=9)
-    ax.text(0.99, 0.01, zeta, transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="0.4")
+    ax.text(0.99, 0.01, f"damping ratio {zeta:g}; grey: no ship with GM > 0", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=7, color="0.4")
     return _save(fig, path)
 
 
@@ -45,7 +46,8 @@ def threshold_curve(ds, path):
     ax.plot(ds["frequency_ratio"], ds["h_critical"], "k-")
     ax.set_xlabel("encounter to roll natural frequency ratio w_e/w4")
     ax.set_ylabel("critical dGM/GM")
-    ax.set_title(f"Smallest GM variation that makes roll unstable\n{ds.attrs['inputs']}", fontsize=9)
+    zeta = json.loads(ds.attrs["inputs"])["damping_ratio"]
+    ax.set_title(f"Smallest GM variation that makes roll unstable, damping ratio {zeta:g}", fontsize=9)
     ax.grid(alpha=0.3)
     return _save(fig, path)
 
