@@ -15,6 +15,10 @@ Sections of a study file (all optional, unknown sections and keys are errors):
 [parametric] delta_gm [m], phase_deg
 [linear]     set = "antisymmetric" | "symmetric", mass, damping, stiffness (square matrices, SI)
 [simulation] duration [s], initial_heel_deg, initial_rate_deg_s, samples
+[tank]       kind = "u-tank", formulation = "lloyd" | "neves2007", duct_width, reservoir_width,
+             duct_height, fluid_height, length, reservoir_height [m], fluid_density [kg/m^3],
+             damping_ratio [-], duct_height_above_roll_axis [m], longitudinal_position [m],
+             name, source  (see shiproll.descriptions.tank)
 """
 
 import csv
@@ -28,6 +32,7 @@ import numpy as np
 from shiproll.descriptions._checks import exactly_one, integer, no_unknown_keys, number
 from shiproll.descriptions.linear import LinearSystem
 from shiproll.descriptions.ship import GZTable, RollShip
+from shiproll.descriptions.tank import TANK_KEYS, UTank
 from shiproll.descriptions.waves import GRAVITY, RegularWave
 from shiproll.errors import ShiprollInputError
 
@@ -41,7 +46,7 @@ PARAMETRIC_KEYS = {"delta_gm", "phase_deg"}
 LINEAR_KEYS = {"set", "mass", "damping", "stiffness"}
 SIMULATION_KEYS = {"duration", "initial_heel_deg", "initial_rate_deg_s", "samples"}
 SECTIONS = {"ship": SHIP_KEYS, "waves": WAVE_KEYS, "parametric": PARAMETRIC_KEYS, "linear": LINEAR_KEYS,
-            "simulation": SIMULATION_KEYS}
+            "simulation": SIMULATION_KEYS, "tank": TANK_KEYS}
 
 
 @dataclass(frozen=True)
@@ -75,6 +80,7 @@ class StudyFile:
     waves: WaveInput | None = None
     parametric: Parametric | None = None
     linear: LinearSystem | None = None
+    tank: UTank | None = None
     simulation: Simulation = Simulation()
 
     def require(self, section: str):
@@ -180,6 +186,8 @@ def load_study(path) -> StudyFile:
                                        math.radians(number(m.get("phase_deg", 0.0), "phase_deg", src)))
     if (m := _section(data, "linear", path)) is not None:
         out["linear"] = LinearSystem.from_mapping(m, f"{path} [linear]")
+    if (m := _section(data, "tank", path)) is not None:
+        out["tank"] = UTank.from_mapping(m, f"{path} [tank]")
     if (m := _section(data, "simulation", path)) is not None:
         src = f"{path} [simulation]"
         out["simulation"] = Simulation(
@@ -189,3 +197,37 @@ def load_study(path) -> StudyFile:
             samples=integer(m.get("samples", 4001), "samples", src, ge=10),
         )
     return StudyFile(**out)
+
+
+def read_columns(path, required: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """A CSV record with a header: the ``required`` columns as float arrays.
+
+    Missing or misnamed columns and unreadable numbers are one-line errors naming the file.
+    ("nan" is read as NaN and rejected later by the record checks, with its row.)
+    """
+    path = Path(path)
+    try:
+        with path.open(newline="") as fh:
+            reader = csv.reader(line for line in fh if line.strip() and not line.startswith("#"))
+            header = next(reader, None)
+            rows = list(reader)
+    except FileNotFoundError:
+        raise ShiprollInputError(f"{path}: file not found") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+        raise ShiprollInputError(f"{path}: cannot be read as CSV text: {exc}") from None
+    if header is None:
+        raise ShiprollInputError(f"{path}: empty file; expected a header with columns {', '.join(required)}")
+    names = [h.strip() for h in header]
+    missing = [c for c in required if c not in names]
+    if missing:
+        raise ShiprollInputError(f"{path}: missing column {missing[0]!r}; expected columns {', '.join(required)}, received {', '.join(names)}")
+    index = {c: names.index(c) for c in required}
+    out = {c: np.empty(len(rows)) for c in required}
+    for r, row in enumerate(rows, start=2):
+        for c, i in index.items():
+            try:
+                out[c][r - 2] = float(row[i])
+            except (IndexError, ValueError):
+                value = row[i] if i < len(row) else ""
+                raise ShiprollInputError(f"{path}: row {r}, column {c!r}: expected a number, received {value!r}") from None
+    return out

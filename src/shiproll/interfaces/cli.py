@@ -302,6 +302,266 @@ def roll_steady(file, preset, excitation, as_json):
     _emit(steady_roll(_model(study, excitation)).summary(), as_json)
 
 
+angle_unit_option = click.option("--angle-unit", type=click.Choice(["deg", "rad"]), default="deg", show_default=True,
+                                 help="Unit of the angle columns of the CSV.")
+
+
+def _tank_input(file, preset):
+    """A tank from a study file's [tank] (with its [ship], if any) or a bundled tank preset."""
+    from shiproll.descriptions.presets import tank_preset
+
+    if (file is None) == (preset is None):
+        raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
+    if preset is not None:
+        return tank_preset(preset), None
+    study = load_study(file)
+    return study.require("tank"), study.ship
+
+
+def _frequencies(spec, flag="--frequencies"):
+    """'start:stop:count' [rad/s] -> array."""
+    import numpy as np
+
+    try:
+        start, stop, count = spec.split(":")
+        start, stop, count = float(start), float(stop), int(count)
+    except ValueError:
+        raise ShiprollInputError(f"{flag}: expected START:STOP:COUNT in rad/s, received {spec!r}") from None
+    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop and count >= 2):
+        raise ShiprollInputError(f"{flag}: expected 0 < START < STOP and COUNT >= 2, received {spec!r}")
+    return np.linspace(start, stop, count)
+
+
+@cli.group()
+def tank():
+    """U-tube anti-roll tanks (seed 001, Lloyd's linear model; seed 000's formulation)."""
+
+
+tank_preset_option = click.option("--preset", help="A bundled tank: omae2011, neves2007-1 ... neves2007-5.")
+
+
+@tank.command("info")
+@file_argument
+@tank_preset_option
+@click.option("--formulation", type=click.Choice(["lloyd", "neves2007"]), help="Override the file's formulation.")
+@json_option
+def tank_info_command(file, preset, formulation, as_json):
+    """Coefficients and design numbers: natural frequency, fluid mass, damping, GM loss.
+
+    FILE is a study file with a [tank] section (and a [ship] section for the mass fraction and the
+    free-surface loss of GM). Both formulations' natural frequencies are printed.
+    """
+    from dataclasses import replace
+
+    from shiproll.studies.tank import tank_info
+
+    utank, ship = _tank_input(file, preset)
+    if formulation:
+        utank = replace(utank, formulation=formulation)
+    _emit(tank_info(utank, ship), as_json)
+
+
+@tank.command("response")
+@file_argument
+@tank_preset_option
+@click.option("--frequencies", default="0.1:3.2:311", show_default=True, help="START:STOP:COUNT [rad/s].")
+@json_option
+@out_option()
+def tank_response_command(file, preset, frequencies, as_json, out):
+    """Tank angle and moment per unit prescribed roll over frequency (seed 001 eqs. 7-12)."""
+    from shiproll.studies.tank import tank_response
+
+    utank, _ = _tank_input(file, preset)
+    out = check_out_path(out) if out else None
+    ds = tank_response(utank, _frequencies(frequencies))
+    if out:
+        write_result(ds, out, "tank_response")
+    i = int(ds["moment_ratio"].argmax())
+    _emit({"natural_frequency": ds.attrs["natural_frequency"], "peak_moment_ratio": float(ds["moment_ratio"][i]),
+           "peak_frequency": float(ds["frequency"][i]), "out": str(out) if out else None}, as_json)
+
+
+def _ship_and_tank(file, preset):
+    study = _study_file(file, preset)
+    return study.require("ship"), study.require("tank"), study
+
+
+@tank.command("rao")
+@file_argument
+@click.option("--preset", help="A bundled ship + tank study (e.g. 'trawler-tank').")
+@click.option("--frequencies", default=None, help="START:STOP:COUNT [rad/s]; default 0.3 to 2.5 omega_4.")
+@click.option("--time-domain", "time_domain", is_flag=True,
+              help="Also run the time-domain model at omega_4 and the [waves] slope, and compare.")
+@json_option
+@out_option()
+def tank_rao_command(file, preset, frequencies, time_domain, as_json, out):
+    """Roll and tank RAOs in regular beam seas with and without the tank; roll reduction."""
+    import numpy as np
+
+    from shiproll.studies.tank import roll_rao, roll_time_domain
+
+    ship, utank, study = _ship_and_tank(file, preset)
+    out = check_out_path(out) if out else None
+    w4 = ship.natural_frequency
+    w = _frequencies(frequencies) if frequencies else np.linspace(0.3 * w4, 2.5 * w4, 600)
+    ds = roll_rao(ship, utank, w)
+    if out:
+        write_result(ds, out, "roll_rao")
+    summary = {"peak_roll_reduction": ds.attrs["peak_roll_reduction"], "tuning_ratio": ds.attrs["tuning_ratio"],
+               "fluid_mass_fraction": ds.attrs["fluid_mass_fraction"],
+               "peak_roll_rao_without_tank": float(ds["roll_rao_without_tank"].max()),
+               "peak_roll_rao_with_tank": float(ds["roll_rao_with_tank"].max()), "out": str(out) if out else None}
+    if time_domain:
+        waves = study.require("waves").wave
+        slope = waves.slope_amplitude
+        td = roll_time_domain(ship, utank, w4, slope, duration=80 * 2 * math.pi / w4)
+        fd = roll_rao(ship, utank, np.array([w4]))
+        summary.update(time_domain_roll_amplitude=td.attrs["roll_amplitude"],
+                       frequency_domain_roll_amplitude=float(fd["roll_rao_with_tank"][0]) * slope,
+                       time_domain_status=td.attrs["status"])
+    _emit(summary, as_json)
+
+
+@tank.command("tuning")
+@file_argument
+@click.option("--preset", help="A bundled ship + tank study (e.g. 'trawler-tank').")
+@click.option("--tuning", default="0.7:1.5:17", show_default=True, help="w_t/w4 as START:STOP:COUNT.")
+@click.option("--mass", default="0.005:0.05:10", show_default=True, help="fluid mass / displacement as START:STOP:COUNT.")
+@json_option
+@out_option()
+def tank_tuning_command(file, preset, tuning, mass, as_json, out):
+    """Roll reduction against tank tuning and fluid-mass ratio (the tank is resized at each point)."""
+    from shiproll.studies.tank import tuning_study
+
+    ship, utank, _ = _ship_and_tank(file, preset)
+    out = check_out_path(out) if out else None
+    ds = tuning_study(ship, utank, _frequencies(tuning, "--tuning"), _frequencies(mass, "--mass"))
+    if out:
+        write_result(ds, out, "tank_tuning")
+    best = ds["peak_roll_reduction"].fillna(-1e9).argmax(...)
+    _emit({"best_peak_roll_reduction": float(ds["peak_roll_reduction"].max()),
+           "best_tuning_ratio": float(ds["tuning_ratio"][best["tuning_ratio"]]),
+           "best_mass_ratio": float(ds["mass_ratio"][best["mass_ratio"]]), "out": str(out) if out else None}, as_json)
+
+
+@cli.command()
+@click.argument("file", type=click.Path(path_type=Path))
+@angle_unit_option
+@click.option("--amplitude", type=FLOAT, help="Amplitude for the equivalent damping, in --angle-unit (default: the first).")
+@click.option("--cubic", is_flag=True, help="Fit a cubic damping term as well.")
+@click.option("--no-ode-fit", is_flag=True, help="Skip the second method (direct least-squares fit of the ODE).")
+@json_option
+@click.option("--plot", type=click.Path(path_type=Path), help="Write a PNG of the record and the decrement fit.")
+def decay(file, angle_unit, amplitude, cubic, no_ode_fit, as_json, plot):
+    """Free-decay analysis of a tank or roll record (seed 001 eqs. 13-17, Fig. 6).
+
+    FILE is a CSV with a header and columns 'time' [s] and 'angle'. Prints the natural
+    frequency, p1 [1/s], p2 [1/rad] of x'' + p1 x' + p2 x'|x'| + w^2 x = 0, the equivalent linear
+    damping ratio and standard errors, and the direct ODE fit beside them.
+    """
+    from shiproll.descriptions.files import read_columns
+    from shiproll.studies.model_tests import analyse_decay
+
+    if plot is not None and Path(plot).suffix.lower() != ".png":
+        raise ShiprollInputError(f"--plot: expected a .png file, received {str(plot)!r}")
+    cols = read_columns(file, ("time", "angle"))
+    scale = 1.0 if angle_unit == "rad" else math.pi / 180
+    amp = None if amplitude is None else _positive(amplitude, "--amplitude") * scale
+    result = analyse_decay(cols["time"], cols["angle"] * scale, str(file), amp, cubic, not no_ode_fit)
+    if plot:
+        from shiproll.interfaces import figures
+
+        figures.decay_analysis(cols["time"], cols["angle"] * scale - 0, result, angle_unit, plot)
+    _emit(result.summary(angle_unit), as_json)
+
+
+@cli.command()
+@click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
+@angle_unit_option
+@click.option("--empty", "empty_files", multiple=True, type=click.Path(path_type=Path),
+              help="Empty-tank records (repeatable), matched to FILES by frequency and amplitude.")
+@click.option("--tank-preset", help="Tank for the frozen-fluid part (with --empty).")
+@click.option("--tank", "tank_file", type=click.Path(path_type=Path), help="Study file with the [tank] (with --empty).")
+@json_option
+@out_option(".nc or .csv")
+def forced(files, angle_unit, empty_files, tank_preset, tank_file, as_json, out):
+    """Forced-oscillation analysis: first harmonics on whole periods (seed 001 Tables A.1-A.3).
+
+    Each FILE is a CSV with columns 'time' [s], 'motion' (imposed angle) and 'moment' [N m].
+    Prints frequency [rad/s], amplitude_ratio [N m/rad] and phase_deg (moment A sin(w t + alpha)
+    against motion phi0 sin(w t); a lag is negative). Several FILES make a table. With --empty and
+    a tank, the fluid moment = total - empty - frozen fluid (rigid-body fluid: m g z_G + I w^2).
+    """
+    from shiproll.descriptions.files import read_columns
+    from shiproll.studies.model_tests import analyse_forced, forced_table
+
+    scale = 1.0 if angle_unit == "rad" else math.pi / 180
+    out = check_out_path(out) if out else None
+
+    def analyse(path):
+        cols = read_columns(path, ("time", "motion", "moment"))
+        return {"file": str(path), **analyse_forced(cols["time"], cols["motion"] * scale, cols["moment"], str(path))}
+
+    records = [analyse(p) for p in files]
+    empties = [analyse(p) for p in empty_files]
+    utank = None
+    if empties:
+        if (tank_preset is None) == (tank_file is None):
+            raise ShiprollInputError("--empty needs exactly one of --tank-preset, --tank for the frozen-fluid part")
+        utank = _tank_input(tank_file, tank_preset)[0]
+    ds = forced_table(records, empties, utank)
+    if out:
+        write_result(ds, out)
+    if len(records) == 1 and not empties:
+        _emit(records[0], as_json)
+    else:
+        _emit({"records": [{k: ds[k].values[i].item() for k in ds.data_vars} for i in range(ds.sizes["record"])]}, as_json)
+
+
+@cli.command()
+@click.argument("case", type=click.Choice(["omae2011"]))
+@json_option
+@click.option("--out", "out_dir", type=click.Path(path_type=Path), help="Folder for the table (CSV, NetCDF) and the figure.")
+def validate(case, as_json, out_dir):
+    """Theory against published measurements: the CEHIPAR U-tank of seed 001 (Fig. 7, Tables A.1-A.3)."""
+    from shiproll.descriptions.presets import tank_preset
+    from shiproll.studies.model_tests import omae2011_tables, validate_tank
+
+    ds = validate_tank(tank_preset("omae2011"), omae2011_tables())
+    if out_dir is not None:
+        from shiproll.interfaces import figures
+        from shiproll.interfaces.output import write_csv, write_netcdf
+
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_netcdf(ds, out_dir / "omae2011_validation.nc")
+        write_csv(ds[["measured_fluid_rao", "measured_fluid_phase", "theory_fluid_rao", "theory_fluid_phase",
+                      "rao_error", "phase_error"]], out_dir / "omae2011_validation.csv")
+        figures.tank_validation(ds, out_dir / "omae2011_fig7.png")
+    summary = {
+        "measurements": ds.attrs["measurements"], "identical_tables": ds.attrs["identical_tables"],
+        "fitted_duct_height_above_roll_axis": ds.attrs["fitted_duct_height_above_roll_axis"],
+        "by_amplitude": {f"{a:g}": {"rms_rao_error": float(ds["rms_rao_error"].sel(amplitude=a)),
+                                    "max_rao_error": float(ds["max_rao_error"].sel(amplitude=a)),
+                                    "rms_phase_error_deg": float(ds["rms_phase_error"].sel(amplitude=a)),
+                                    "peak_ratio_measured_to_theory": float(ds["peak_ratio"].sel(amplitude=a))}
+                         for a in ds["amplitude"].values},
+    }
+    if as_json:
+        _emit(summary, True)
+        return
+    click.echo(f"{ds.attrs['measurements']}; identical tables: {ds.attrs['identical_tables']}")
+    click.echo(f"roll axis fitted at {-ds.attrs['fitted_duct_height_above_roll_axis']:.3f} m above the duct (not given in seed 001)")
+    click.echo(f"{'amp':>4} {'freq':>5} {'meas RAO':>9} {'theory':>9} {'err/peak':>8} {'meas ph':>8} {'theory':>8}")
+    for a in ds["amplitude"].values:
+        sub = ds.sel(amplitude=a)
+        for j, w in enumerate(ds["frequency"].values):
+            click.echo(f"{a:4g} {w:5.2f} {sub.measured_fluid_rao.values[j]:9.1f} {sub.theory_fluid_rao.values[j]:9.1f} "
+                       f"{sub.rao_error.values[j]:8.3f} {sub.measured_fluid_phase.values[j]:8.1f} {sub.theory_fluid_phase.values[j]:8.1f}")
+        click.echo(f"     RMS error/peak {float(sub.rms_rao_error):.3f}, RMS phase error {float(sub.rms_phase_error):.1f} deg, "
+                   f"measured/theory peak {float(sub.peak_ratio):.2f}")
+
+
 def _progress_factory():
     """A context-manager factory giving a progress(done, total) callback drawn on stderr."""
 

@@ -72,6 +72,25 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     keep(figures.response_curve(response, out / "beam_sea_response.png"), "steady roll in beam seas (A_w = 1.0 m), swept up and down")
     keep(write_netcdf(response, out / "beam_sea_response.nc"), "the response curve as NetCDF")
 
+    # U-tank part (seed 001): the CEHIPAR tank against its measurements, and a tuning study
+    from shiproll.descriptions.presets import tank_preset
+    from shiproll.studies.model_tests import omae2011_tables, validate_tank
+    from shiproll.studies.tank import roll_rao, tank_response, tuning_study
+
+    cehipar = tank_preset("omae2011")
+    validation = validate_tank(cehipar, omae2011_tables())
+    keep(figures.tank_validation(validation, out / "omae2011_fig7.png"), "seed 001 Fig. 7: CEHIPAR tank, theory vs measured")
+    keep(write_netcdf(validation, out / "omae2011_validation.nc"), "the validation table as NetCDF")
+    keep(figures.tank_response(tank_response(cehipar, np.linspace(0.1, 3.2, 311)), out / "omae2011_tank_response.png"),
+         "CEHIPAR tank moment under prescribed roll (eqs. 10-11)")
+    ship_tank = load_study(preset_path("trawler-tank"))
+    rao = roll_rao(ship_tank.ship, ship_tank.tank, np.linspace(0.3 * w4, 2.5 * w4, 600))
+    keep(figures.roll_rao(rao, out / "tank_roll_rao.png"), "trawler roll RAO with and without a 3 % U-tank")
+    tuning = tuning_study(ship_tank.ship, ship_tank.tank, np.linspace(0.7, 1.5, 9 if quick else 17),
+                          np.linspace(0.005, 0.05, 6 if quick else 10))
+    keep(figures.tank_tuning(tuning, out / "tank_tuning.png"), "roll reduction against tuning and fluid mass")
+    keep(write_netcdf(tuning, out / "tank_tuning.nc"), "the tuning study as NetCDF")
+
     summary = {
         "ship": ship.name,
         "natural_frequency": w4,
@@ -83,6 +102,12 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     }
     lin = linear_stability(load_study(preset_path("antisymmetric-example")).linear)
     summary["linear_antisymmetric_example"] = {k: lin.attrs[k] for k in lin.attrs if k.startswith("stable") or k.endswith(("eq4", "eq5", "eq6"))}
+    summary["omae2011_validation"] = {
+        "fitted_duct_height_above_roll_axis": validation.attrs["fitted_duct_height_above_roll_axis"],
+        "rms_rao_error": dict(zip([f"{a:g} deg" for a in validation["amplitude"].values],
+                                  validation["rms_rao_error"].values.tolist())),
+        "identical_tables": validation.attrs["identical_tables"]}
+    summary["tank_peak_roll_reduction"] = rao.attrs["peak_roll_reduction"]
     path = out / "summary.json"
     path.write_text(to_json(summary) + "\n")
     keep(path, "numbers behind the figures (JSON)")

@@ -88,3 +88,97 @@ def response_curve(ds, path):
     return _save(fig, path)
 
 
+
+
+def tank_response(ds, path):
+    """Tank moment per unit prescribed roll: amplitude (eq. 10) and phase (eq. 11)."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    w = ds["frequency"].values
+    a1.plot(w, ds["moment_ratio"], "k-")
+    a1.axvline(ds.attrs["natural_frequency"], color="0.6", ls=":")
+    a1.set_ylabel("F_t40 / phi0 [N m/rad]")
+    a2.plot(w, ds["moment_phase"], "k-")
+    a2.set_ylabel("phase alpha [deg]")
+    a2.set_xlabel("roll frequency [rad/s]")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    a1.set_title("U-tank moment under prescribed roll (seed 001 eqs. 10-11)", fontsize=9)
+    return _save(fig, path)
+
+
+def tank_validation(ds, path):
+    """Seed 001 Fig. 7: fluid moment and phase, theory against the CEHIPAR measurements."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True)
+    a1.plot(ds["frequency_fine"], ds["theory_curve_rao"], "k-", label="linear theory (Lloyd, xi_t = 0.168)")
+    a2.plot(ds["frequency_fine"], ds["theory_curve_phase"], "k-")
+    for amp, marker in zip(ds["amplitude"].values, "osd^"):
+        sub = ds.sel(amplitude=amp)
+        a1.plot(ds["frequency"], sub["measured_fluid_rao"], marker, mfc="none", label=f"measured {amp:g} deg")
+        a2.plot(ds["frequency"], sub["measured_fluid_phase"], marker, mfc="none")
+    a1.set_ylabel("fluid moment / roll [N m/rad]")
+    a2.set_ylabel("phase [deg]")
+    a2.set_xlabel("roll frequency, model scale [rad/s]")
+    a1.legend(fontsize=7)
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    z = ds.attrs["fitted_duct_height_above_roll_axis"]
+    note = f"fluid = total - empty - frozen; roll axis fitted {-z:.3f} m above the duct"
+    if ds.attrs.get("identical_tables", "none") != "none":
+        note += f"; tables {ds.attrs['identical_tables']} print identical numbers"
+    a1.set_title("CEHIPAR U-tank (seed 001 Fig. 7)\n" + note, fontsize=8)
+    return _save(fig, path)
+
+
+def roll_rao(ds, path):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    w = ds["frequency"].values
+    ax.plot(w, ds["roll_rao_without_tank"], "k--", label="fluid frozen")
+    ax.plot(w, ds["roll_rao_with_tank"], "k-", label="with U-tank")
+    ax.plot(w, ds["tank_rao"], "-", color="tab:blue", lw=0.8, label="tank angle")
+    ax.set_xlabel("wave frequency, beam seas [rad/s]")
+    ax.set_ylabel("amplitude per unit wave slope [-]")
+    ax.set_title(f"Roll RAO: peak reduced by {ds.attrs['peak_roll_reduction']:.0f} % "
+                 f"(tuning {ds.attrs['tuning_ratio']:.2f}, fluid {100 * ds.attrs['fluid_mass_fraction']:.1f} % of displacement)",
+                 fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def tank_tuning(ds, path):
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    x, y = ds["mass_ratio"].values * 100, ds["tuning_ratio"].values
+    cs = ax.contourf(x, y, ds["peak_roll_reduction"].values, levels=12, cmap="viridis")
+    fig.colorbar(cs, ax=ax, label="peak roll RAO reduction [%]")
+    ax.set_xlabel("tank fluid mass [% of displacement]")
+    ax.set_ylabel("tuning w_t / w4")
+    ax.set_title("U-tank tuning study (linear, beam seas)", fontsize=9)
+    return _save(fig, path)
+
+
+def decay_analysis(t, angle, result, unit, path):
+    """A decay record with its extrema, and the decrement fit of seed 001 Fig. 6."""
+    scale = 1.0 if unit == "rad" else 180.0 / np.pi
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    a1.plot(t, angle * scale, "-", color="0.5", lw=0.6)
+    a1.set_xlabel("time [s]")
+    a1.set_ylabel(f"angle [{unit}]")
+    a1.set_title("record (extrema marked, baseline removed)", fontsize=9)
+    a1.plot(result.extremum_times, result.extremum_values * scale, "r.", ms=4)
+    peaks = np.abs(np.diff(result.extremum_values)) / 2
+    tau_m = 0.5 * (peaks[:-1] + peaks[1:])
+    dec = peaks[:-1] - peaks[1:]
+    a2.plot(tau_m * scale, dec * scale, "ko", mfc="none")
+    grid = np.linspace(0, tau_m.max() * 1.05, 100)
+    w = result.natural_frequency
+    fit = np.pi * result.p1 / (2 * w) * grid + 4 * result.p2 / 3 * grid**2
+    if result.p3 is not None:
+        fit += 3 * np.pi * result.p3 * w / 8 * grid**3
+    a2.plot(grid * scale, fit * scale, "k-")
+    a2.set_xlabel(f"mean amplitude tau_m [{unit}]")
+    a2.set_ylabel(f"decrement per half cycle [{unit}]")
+    a2.set_title(f"p1 = {result.p1:.4g} 1/s, p2 = {result.p2:.4g} 1/rad, zeta_eq = {result.equivalent_damping_ratio:.3f}",
+                 fontsize=9)
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    return _save(fig, path)

@@ -1,0 +1,148 @@
+"""U-tube anti-roll tank geometry (seed 001 Table 1, seed 000 Table 2) and its place in the ship.
+
+Geometry (all [m]): two reservoirs of width ``reservoir_width`` (athwartships) joined by a duct of
+inner width ``duct_width`` and height ``duct_height``; ``fluid_height`` is the free surface at rest
+above the duct centreline (Lloyd's h_r); ``length`` is fore-aft. The distance between reservoir
+centrelines is w = duct_width + reservoir_width.
+"""
+
+from dataclasses import dataclass
+
+from shiproll.descriptions._checks import no_unknown_keys, number
+from shiproll.errors import ShiprollInputError
+
+FORMULATIONS = ("lloyd", "neves2007")
+
+TANK_KEYS = {"kind", "formulation", "duct_width", "reservoir_width", "duct_height", "fluid_height", "length",
+             "fluid_density", "damping_ratio", "reservoir_height", "duct_height_above_roll_axis",
+             "longitudinal_position", "name", "source"}
+
+
+@dataclass(frozen=True)
+class UTank:
+    """A passive U-tube tank.
+
+    Parameters
+    ----------
+    duct_width, reservoir_width, duct_height, fluid_height, length : float
+        See the module docstring [m].
+    fluid_density : float
+        [kg/m^3].
+    damping_ratio : float
+        Equivalent linear damping ratio xi_t of the fluid motion [-] (seed 001 eq. 4).
+    formulation : {"lloyd", "neves2007"}
+        Which tank inertia a_tt to use (docs/theory.md section 6): Lloyd's (seed 001 eq. 3) or the
+        one that reproduces seed 000 Table 2.
+    reservoir_height : float or None
+        Reservoir top above the duct centreline [m]; default 2 * fluid_height (seed 001: the fluid
+        fills half the tank height).
+    duct_height_above_roll_axis : float
+        z_d, height of the duct centreline above the roll axis [m] (negative below). Lloyd's r_d
+        (distance of the duct below the axis) is -z_d.
+    longitudinal_position : float
+        x of the tank centre, forward of the roll axis origin [m] (used by the coupled model).
+    """
+
+    duct_width: float
+    reservoir_width: float
+    duct_height: float
+    fluid_height: float
+    length: float
+    fluid_density: float = 1000.0
+    damping_ratio: float = 0.0
+    formulation: str = "lloyd"
+    reservoir_height: float | None = None
+    duct_height_above_roll_axis: float = 0.0
+    longitudinal_position: float = 0.0
+    name: str = "u-tank"
+    source: str = ""
+
+    def __post_init__(self):
+        src = self.name
+        for key in ("duct_width", "reservoir_width", "duct_height", "fluid_height", "length", "fluid_density"):
+            object.__setattr__(self, key, number(getattr(self, key), key, src, gt=0))
+        object.__setattr__(self, "damping_ratio", number(self.damping_ratio, "damping_ratio", src, ge=0))
+        for key in ("duct_height_above_roll_axis", "longitudinal_position"):
+            object.__setattr__(self, key, number(getattr(self, key), key, src))
+        if self.formulation not in FORMULATIONS:
+            raise ShiprollInputError(f"{src}: formulation: expected one of {list(FORMULATIONS)}, received {self.formulation!r}")
+        top = 2.0 * self.fluid_height if self.reservoir_height is None else number(
+            self.reservoir_height, "reservoir_height", src, gt=0)
+        object.__setattr__(self, "reservoir_height", top)
+        if self.duct_height >= top:
+            raise ShiprollInputError(
+                f"{src}: duct_height {self.duct_height} m must be below the reservoir top ({top} m): the duct is taller than the reservoirs")
+        if self.fluid_height <= self.duct_height / 2:
+            raise ShiprollInputError(
+                f"{src}: fluid_height {self.fluid_height} m must exceed half the duct height ({self.duct_height / 2} m): the duct must run full")
+        if self.fluid_height >= top:
+            raise ShiprollInputError(
+                f"{src}: fluid_height {self.fluid_height} m must be below the reservoir top ({top} m): fluid above the reservoir top")
+
+    @classmethod
+    def from_mapping(cls, m: dict, source: str):
+        no_unknown_keys(m, TANK_KEYS, source)
+        kind = m.get("kind", "u-tank")
+        if kind != "u-tank":
+            raise ShiprollInputError(f"{source}: kind: expected 'u-tank', received {kind!r}")
+        required = ("duct_width", "reservoir_width", "duct_height", "fluid_height", "length")
+        for key in required:
+            if key not in m:
+                raise ShiprollInputError(f"{source}: missing key {key!r}")
+        kwargs = {k: v for k, v in m.items() if k != "kind"}
+        for key in ("name", "source", "formulation"):
+            if key in kwargs and not isinstance(kwargs[key], str):
+                raise ShiprollInputError(f"{source}: {key}: expected text, received {kwargs[key]!r}")
+        kwargs.setdefault("name", source)
+        try:
+            return cls(**kwargs)
+        except ShiprollInputError as exc:
+            raise ShiprollInputError(f"{source}: {str(exc).split(': ', 1)[-1]}") from None
+
+    @property
+    def centre_distance(self) -> float:
+        """w = distance between the reservoir centrelines [m]."""
+        return self.duct_width + self.reservoir_width
+
+    @property
+    def reservoir_area(self) -> float:
+        """A_r = reservoir_width * length [m^2]."""
+        return self.reservoir_width * self.length
+
+    @property
+    def fluid_volume(self) -> float:
+        """Fluid at rest [m^3]: the full duct under both reservoirs plus the reservoir columns above it."""
+        duct = (self.duct_width + 2 * self.reservoir_width) * self.duct_height * self.length
+        columns = 2 * self.reservoir_area * (self.fluid_height - self.duct_height / 2)
+        return duct + columns
+
+    @property
+    def fluid_mass(self) -> float:
+        return self.fluid_density * self.fluid_volume
+
+    def frozen_fluid_properties(self) -> tuple[float, float, float]:
+        """Mass [kg], centre height above the roll axis [m] and roll inertia about the axis [kg m^2]
+        of the fluid at rest treated as a rigid body (rectangular blocks)."""
+        rho, x, zd = self.fluid_density, self.length, self.duct_height_above_roll_axis
+        blocks = []  # (mass, y centre, z centre, width, height)
+        span = self.duct_width + 2 * self.reservoir_width
+        blocks.append((rho * span * self.duct_height * x, 0.0, zd, span, self.duct_height))
+        col = self.fluid_height - self.duct_height / 2
+        for side in (-1, 1):
+            y = side * self.centre_distance / 2
+            blocks.append((rho * self.reservoir_width * col * x, y, zd + self.duct_height / 2 + col / 2,
+                           self.reservoir_width, col))
+        mass = sum(b[0] for b in blocks)
+        z_g = sum(b[0] * b[2] for b in blocks) / mass
+        inertia = sum(b[0] * (b[1] ** 2 + b[2] ** 2 + (b[3] ** 2 + b[4] ** 2) / 12) for b in blocks)
+        return mass, z_g, inertia
+
+
+def tank_from_neves2007(half_span: float, reservoir_width: float, fluid_height: float, duct_height: float,
+                        length: float, **kwargs) -> UTank:
+    """Build from seed 000 Table 2's quantities: B_w (half the centre-to-centre distance), W_r, H_r, H_d."""
+    return UTank(duct_width=2 * half_span - reservoir_width, reservoir_width=reservoir_width, duct_height=duct_height,
+                 fluid_height=fluid_height, length=length, formulation=kwargs.pop("formulation", "neves2007"), **kwargs)
+
+
+__all__ = ["FORMULATIONS", "UTank", "tank_from_neves2007"]

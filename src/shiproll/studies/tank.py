@@ -1,0 +1,181 @@
+"""U-tank studies (seed 001): design numbers, response to prescribed roll, ship + tank in beam seas,
+time-domain check and a tuning study."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import xarray as xr
+
+from shiproll.descriptions import GRAVITY, RollShip
+from shiproll.descriptions.tank import FORMULATIONS, UTank
+from shiproll.errors import ShiprollInputError
+from shiproll.models.tank import (
+    ShipTankModel,
+    coupled_response,
+    free_surface_gm_loss,
+    prescribed_roll_response,
+    tank_coefficients,
+)
+from shiproll.solvers.signals import harmonic_fit
+from shiproll.solvers.timedomain import IntegrationSettings, simulate
+from shiproll.studies.provenance import coordinate, provenance
+
+
+def tank_info(tank: UTank, ship: RollShip | None = None) -> dict:
+    """Coefficients and design numbers of a tank; with a ship, its mass fraction and the GM loss."""
+    coeffs = tank_coefficients(tank)
+    info = {
+        "name": tank.name,
+        "source": tank.source,
+        "formulation": coeffs.formulation,
+        "natural_frequency": coeffs.natural_frequency,
+        "natural_period": 2 * math.pi / coeffs.natural_frequency,
+        "damping_ratio": coeffs.damping_ratio,
+        "fluid_mass": tank.fluid_mass,
+        "coefficients": coeffs.as_dict(),
+    }
+    for kind in FORMULATIONS:  # both, never one silently: they differ (docs/theory.md section 6)
+        try:
+            info[f"natural_frequency_{kind}"] = tank_coefficients(tank, kind).natural_frequency
+        except ShiprollInputError:
+            info[f"natural_frequency_{kind}"] = None
+    if ship is not None:
+        info["fluid_mass_fraction"] = tank.fluid_mass / ship.displacement
+        info["free_surface_gm_loss"] = free_surface_gm_loss(tank, ship)
+        info["gm_fluid"] = ship.gm - info["free_surface_gm_loss"]
+        if ship.statically_stable:
+            info["tuning_ratio"] = coeffs.natural_frequency / ship.natural_frequency
+    return info
+
+
+def _deg(z):
+    return np.degrees(np.angle(z))
+
+
+def tank_response(tank: UTank, frequencies) -> xr.Dataset:
+    """Tank angle and tank moment per unit prescribed roll (seed 001 eqs. 7-12) over frequency."""
+    w = np.asarray(frequencies, dtype=float)
+    coeffs = tank_coefficients(tank)
+    tau, moment = prescribed_roll_response(coeffs, w)
+    freq = coordinate(w, "frequency", "roll frequency", "rad/s")
+    return xr.Dataset(
+        {
+            "tau_ratio": ("frequency", np.abs(tau), {"long_name": "tank angle amplitude per roll amplitude tau0/phi0", "units": "1"}),
+            "tau_phase": ("frequency", _deg(tau), {"long_name": "phase of tau against phi (eps1)", "units": "deg"}),
+            "moment_ratio": ("frequency", np.abs(moment), {"long_name": "tank moment on the ship per roll amplitude F_t40/phi0 (eq. 10)", "units": "N m/rad"}),
+            "moment_phase": ("frequency", _deg(moment), {"long_name": "phase alpha of the tank moment against roll (eq. 11)", "units": "deg"}),
+            "moment_in_phase": ("frequency", moment.real, {"long_name": "F_t40 cos(alpha), in phase with roll (eq. 12)", "units": "N m/rad"}),
+            "moment_quadrature": ("frequency", moment.imag, {"long_name": "F_t40 sin(alpha), in phase with roll velocity (eq. 12)", "units": "N m/rad"}),
+            "energy_absorbed": ("frequency", math.pi * w * coeffs.b_tt * np.abs(tau) ** 2,
+                                {"long_name": "energy the tank absorbs per cycle per phi0^2 (pi w b_tt |tau/phi|^2)", "units": "J/rad^2"}),
+        },
+        coords={"frequency": freq},
+        attrs={**provenance("tank_response", {"tank": tank}, {"model": "linear, seed 001 eqs. 7-12"}),
+               "natural_frequency": coeffs.natural_frequency},
+    )
+
+
+def roll_rao(ship: RollShip, tank: UTank, frequencies) -> xr.Dataset:
+    """Roll and tank RAOs in regular beam seas per unit effective wave slope, with and without tank.
+
+    The wave moment per unit wave slope is c44 (F4 = W GM alpha0, the long-wave limit of
+    docs/theory.md section 5); 'without tank' is the same ship with the tank fluid frozen.
+    """
+    w = np.asarray(frequencies, dtype=float)
+    coeffs = tank_coefficients(tank)
+    bare, _ = coupled_response(ship, None, w, ship.roll_stiffness)
+    phi, tau = coupled_response(ship, coeffs, w, ship.roll_stiffness)
+    freq = coordinate(w, "frequency", "wave (= encounter) frequency, beam seas", "rad/s")
+    reduction = 100.0 * (1.0 - np.abs(phi) / np.abs(bare))
+    peak = 100.0 * (1.0 - np.abs(phi).max() / np.abs(bare).max())
+    return xr.Dataset(
+        {
+            "roll_rao_without_tank": ("frequency", np.abs(bare), {"long_name": "roll per unit wave slope, fluid frozen", "units": "1"}),
+            "roll_rao_with_tank": ("frequency", np.abs(phi), {"long_name": "roll per unit wave slope, with tank", "units": "1"}),
+            "tank_rao": ("frequency", np.abs(tau), {"long_name": "tank angle per unit wave slope", "units": "1"}),
+            "roll_phase_with_tank": ("frequency", _deg(phi), {"long_name": "roll phase against the wave moment", "units": "deg"}),
+            "roll_reduction": ("frequency", reduction, {"long_name": "roll reduction by the tank", "units": "%"}),
+        },
+        coords={"frequency": freq},
+        attrs={**provenance("roll_rao", {"ship": ship, "tank": tank}, {"model": "linear, seed 001 eq. 1"}),
+               "peak_roll_reduction": peak, "tuning_ratio": coeffs.natural_frequency / ship.natural_frequency,
+               "fluid_mass_fraction": tank.fluid_mass / ship.displacement},
+    )
+
+
+def roll_time_domain(ship: RollShip, tank: UTank, frequency: float, wave_slope: float, duration: float,
+                     quadratic_tank_damping: float = 0.0, samples_per_period: int = 64) -> xr.Dataset:
+    """Ship + tank time history in a regular beam sea (linear + quadratic damping), from rest.
+
+    attrs ``roll_amplitude`` and ``tank_amplitude`` are the first-harmonic amplitudes over the last
+    five periods; at small amplitude and zero quadratic damping they equal the frequency-domain RAOs.
+    """
+    coeffs = tank_coefficients(tank)
+    model = ShipTankModel(ship, coeffs, ship.roll_stiffness * wave_slope, frequency, quadratic_tank_damping)
+    period = 2 * math.pi / frequency
+    n = int(duration / period * samples_per_period) + 1
+    t = np.linspace(0.0, duration, n)
+    settings = IntegrationSettings(rtol=1e-9, atol=1e-12)
+    history = simulate(model.rhs, np.zeros(4), (0.0, duration), t_eval=t, settings=settings)
+    last = history.t >= history.t[-1] - 5 * period
+    attrs = provenance("ship_tank_time_domain", {"ship": ship, "tank": tank, "frequency": frequency,
+                                                 "wave_slope": wave_slope, "quadratic_tank_damping": quadratic_tank_damping},
+                       settings)
+    attrs.update(status=history.status, message=history.message,
+                 roll_amplitude=harmonic_fit(history.t[last], history.y[0][last], frequency)[0],
+                 tank_amplitude=harmonic_fit(history.t[last], history.y[1][last], frequency)[0])
+    return xr.Dataset(
+        {"roll_angle": ("time", history.y[0], {"long_name": "roll angle", "units": "rad"}),
+         "tank_angle": ("time", history.y[1], {"long_name": "tank fluid angle tau", "units": "rad"})},
+        coords={"time": coordinate(history.t, "time", "time", "s")}, attrs=attrs,
+    )
+
+
+def retuned_tank(tank: UTank, natural_frequency: float, fluid_mass: float) -> UTank:
+    """The tank with its duct height changed to give ``natural_frequency`` [rad/s] and its length
+    changed to hold ``fluid_mass`` [kg] (the other dimensions kept)."""
+    w, wr, hr, g = tank.centre_distance, tank.reservoir_width, tank.fluid_height, GRAVITY
+    wt2 = natural_frequency**2
+    if tank.formulation == "lloyd":
+        denominator = 2.0 * (g - hr * wt2)
+        if denominator <= 0:
+            raise ShiprollInputError(f"no duct height gives {natural_frequency} rad/s with fluid height {hr} m")
+        duct = wt2 * w * wr / denominator
+    else:
+        duct = wt2 * (w / 2) * wr / (g + hr * wt2)
+    shaped = replace(tank, duct_height=duct, length=1.0)
+    return replace(shaped, length=fluid_mass / shaped.fluid_mass)
+
+
+def tuning_study(ship: RollShip, tank: UTank, tuning_ratios, mass_ratios, frequencies=None) -> xr.Dataset:
+    """Roll reduction against tuning w_t/w4 and fluid-mass ratio (fluid mass / displacement).
+
+    Each grid point retunes ``tank`` (:func:`retuned_tank`); the reductions are those of the peak
+    roll RAO over ``frequencies`` and of the RAO at w4. A tank shape that cannot be made is NaN.
+    """
+    w4 = ship.natural_frequency
+    w = np.linspace(0.4 * w4, 2.0 * w4, 801) if frequencies is None else np.asarray(frequencies, float)
+    tunings, masses = np.asarray(tuning_ratios, float), np.asarray(mass_ratios, float)
+    peak = np.full((tunings.size, masses.size), np.nan)
+    at_w4 = np.full_like(peak, np.nan)
+    bare, _ = coupled_response(ship, None, w, ship.roll_stiffness)
+    bare_w4, _ = coupled_response(ship, None, np.array([w4]), ship.roll_stiffness)
+    for i, tr in enumerate(tunings):
+        for j, mr in enumerate(masses):
+            try:
+                coeffs = tank_coefficients(retuned_tank(tank, tr * w4, mr * ship.displacement))
+            except ShiprollInputError:
+                continue
+            phi, _ = coupled_response(ship, coeffs, w, ship.roll_stiffness)
+            phi_w4, _ = coupled_response(ship, coeffs, np.array([w4]), ship.roll_stiffness)
+            peak[i, j] = 100 * (1 - np.abs(phi).max() / np.abs(bare).max())
+            at_w4[i, j] = 100 * (1 - abs(phi_w4[0]) / abs(bare_w4[0]))
+    dims = ("tuning_ratio", "mass_ratio")
+    return xr.Dataset(
+        {"peak_roll_reduction": (dims, peak, {"long_name": "reduction of the peak roll RAO", "units": "%"}),
+         "roll_reduction_at_w4": (dims, at_w4, {"long_name": "roll reduction at the roll natural frequency", "units": "%"})},
+        coords={"tuning_ratio": coordinate(tunings, "tuning_ratio", "tank tuning w_t/w4", "1"),
+                "mass_ratio": coordinate(masses, "mass_ratio", "tank fluid mass / ship displacement", "1")},
+        attrs=provenance("tank_tuning", {"ship": ship, "tank": tank}, {"frequencies": [float(w[0]), float(w[-1]), w.size]}),
+    )

@@ -1,0 +1,188 @@
+"""Lloyd's U-tank model (seed 001) and seed 000's formulation: exact cases, physics, published data."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from shiproll.descriptions import GRAVITY, RollShip
+from shiproll.descriptions.presets import TANK_PRESETS, tank_preset
+from shiproll.descriptions.tank import UTank, tank_from_neves2007
+from shiproll.errors import ShiprollInputError
+from shiproll.models.tank import (
+    ShipTankModel,
+    coupled_response,
+    free_surface_gm_loss,
+    prescribed_roll_response,
+    tank_coefficients,
+)
+from shiproll.studies.tank import retuned_tank, roll_rao, roll_time_domain, tank_info, tank_response, tuning_study
+
+
+@pytest.fixture
+def ship_tank():
+    ship = RollShip.from_particulars(displacement=170e3, gm=0.37, roll_radius_of_gyration=2.0,
+                                     added_inertia_fraction=0.2266, roll_damping_ratio=0.05)
+    tank = retuned_tank(replace(tank_preset("neves2007-2"), duct_height_above_roll_axis=2.0),
+                        ship.natural_frequency, 0.03 * ship.displacement)
+    return ship, tank
+
+
+def test_omae2011_natural_frequency_is_about_1_3_rad_s():
+    # seed 001: "theoretical undamped natural frequency of 1.3 [rad/s]", eq. 3
+    tank = tank_preset("omae2011")
+    c = tank_coefficients(tank)
+    w, wr, hd, hr = 1.41, 0.19, 0.026, 0.539
+    assert c.natural_frequency == pytest.approx(math.sqrt(2 * GRAVITY * hd / (w * wr + 2 * hr * hd)), rel=1e-12)
+    assert c.natural_frequency == pytest.approx(1.31, abs=0.01)
+    assert c.q_t == pytest.approx(1000 * wr * 0.227 * w**2 / 2)
+    assert c.b_tt == pytest.approx(2 * 0.168 * math.sqrt(c.a_tt * c.c_tt))
+
+
+@pytest.mark.parametrize("row,omega_t,ratio", [(1, 0.773, 0.9), (2, 0.859, 1.0), (3, 0.944, 1.1), (4, 1.030, 1.2), (5, 1.116, 1.3)])
+def test_seed000_Table2_natural_frequencies(row, omega_t, ratio):
+    tank = tank_preset(f"neves2007-{row}")
+    c = tank_coefficients(tank)
+    assert c.natural_frequency == pytest.approx(omega_t, abs=0.001)
+    assert c.natural_frequency / 0.859 == pytest.approx(ratio, abs=0.002)  # w4 = 0.859 rad/s (PHYSICS.md 7)
+    lloyd = tank_coefficients(tank, "lloyd").natural_frequency
+    assert 0.85 < lloyd / c.natural_frequency < 0.92  # Lloyd's formula: about 10 % lower
+
+
+def test_neves2007_builder_matches_preset():
+    a = tank_from_neves2007(3.0, 1.5, 1.5, 0.304, 1.0, damping_ratio=0.2, name="x")
+    assert tank_coefficients(a).natural_frequency == pytest.approx(tank_coefficients(tank_preset("neves2007-2")).natural_frequency)
+
+
+def test_static_limit_free_surface_level_and_gm_loss(ship_tank):
+    ship, tank = ship_tank
+    c = tank_coefficients(tank)
+    tau, moment = prescribed_roll_response(c, 0.0)
+    assert tau == pytest.approx(-1.0)  # the free surface stays level: tau = -phi
+    assert moment == pytest.approx(c.q_t * GRAVITY)  # heeling moment Q_t g phi
+    # net static stiffness c44 - Q_t g: roll under a static moment M is M / (c44 - Q_t g)
+    phi, _ = coupled_response(ship, c, 0.0, 1.0)
+    assert phi.real == pytest.approx(1.0 / (ship.roll_stiffness - c.q_t * GRAVITY), rel=1e-12)
+    assert free_surface_gm_loss(tank, ship) == pytest.approx(c.q_t / ship.displacement)
+
+
+def test_phase_is_minus_90_deg_at_the_tank_natural_frequency():
+    c = tank_coefficients(tank_preset("omae2011"))
+    _, moment = prescribed_roll_response(c, c.natural_frequency)
+    assert math.degrees(np.angle(moment)) == pytest.approx(-90.0, abs=1e-9)
+
+
+def test_eq10_eq11_closed_forms():
+    c = tank_coefficients(tank_preset("omae2011"))
+    w = np.linspace(0.1, 3.0, 50)
+    omega = w / c.natural_frequency
+    _, moment = prescribed_roll_response(c, w)
+    eq10 = c.q_t * GRAVITY * (1 - c.a_t4 / c.a_tt * omega**2) ** 2 / np.sqrt((1 - omega**2) ** 2 + 4 * c.damping_ratio**2 * omega**2)
+    assert np.allclose(np.abs(moment), eq10, rtol=1e-12)
+    alpha = np.angle(moment)
+    assert np.allclose(np.tan(alpha), -2 * c.damping_ratio * omega / (1 - omega**2), rtol=1e-9)
+    assert np.all(alpha <= 0) and np.all(alpha > -np.pi)
+
+
+def test_tank_only_dissipates_energy_under_prescribed_roll():
+    c = tank_coefficients(tank_preset("omae2011"))
+    w = np.linspace(0.05, 5, 200)
+    _, moment = prescribed_roll_response(c, w)
+    # work by the tank on the ship per cycle: pi phi0^2 Im(F/phi) <= 0, and equals -pi w b |tau|^2
+    ds = tank_response(tank_preset("omae2011"), w)
+    assert np.all(moment.imag <= 0)
+    assert np.allclose(-np.pi * moment.imag, ds["energy_absorbed"].values, rtol=1e-10)
+
+
+def test_frequency_and_time_domain_agree_at_small_amplitude(ship_tank):
+    ship, tank = ship_tank
+    w = 0.9 * ship.natural_frequency
+    td = roll_time_domain(ship, tank, w, 0.005, duration=120 * 2 * math.pi / w)
+    fd = roll_rao(ship, tank, np.array([w]))
+    assert td.attrs["roll_amplitude"] == pytest.approx(float(fd.roll_rao_with_tank[0]) * 0.005, rel=1e-5)
+    assert td.attrs["tank_amplitude"] == pytest.approx(float(fd.tank_rao[0]) * 0.005, rel=1e-5)
+
+
+def test_quadratic_tank_damping_only_matters_at_large_amplitude(ship_tank):
+    ship, tank = ship_tank
+    w = ship.natural_frequency
+    duration = 100 * 2 * math.pi / w
+    b2 = 5e5
+    small = [roll_time_domain(ship, tank, w, 1e-5, duration, q).attrs["roll_amplitude"] for q in (0.0, b2)]
+    large = [roll_time_domain(ship, tank, w, 0.05, duration, q).attrs["roll_amplitude"] for q in (0.0, b2)]
+    assert small[1] == pytest.approx(small[0], rel=1e-3)
+    assert abs(large[1] / large[0] - 1) > 0.02
+
+
+def test_time_domain_energy_balance_without_forcing(ship_tank):
+    ship, tank = ship_tank
+    c = tank_coefficients(tank)
+    model = ShipTankModel(ship, c, 0.0, 1.0)
+    from scipy.integrate import solve_ivp
+
+    sol = solve_ivp(model.rhs, (0, 60), [0.1, 0.0, 0.0, 0.0], rtol=1e-10, atol=1e-12, dense_output=True)
+    t = np.linspace(0, 60, 600)
+    phi, tau, p, q = sol.sol(t)
+    m = model.mass_matrix()
+    kinetic = 0.5 * (m[0, 0] * p**2 + 2 * m[0, 1] * p * q + m[1, 1] * q**2)
+    potential = 0.5 * (ship.roll_stiffness * phi**2 + 2 * c.c_t4 * phi * tau + c.c_tt * tau**2)
+    energy = kinetic + potential
+    assert np.all(np.diff(energy) <= 1e-9 * energy[0])  # only dissipated
+
+
+def test_tank_reduces_resonant_roll_and_tuning_study(ship_tank):
+    ship, tank = ship_tank
+    ds = roll_rao(ship, tank, np.linspace(0.3, 2.0, 500))
+    assert ds.attrs["peak_roll_reduction"] > 50
+    # peak magnification of the bare ship 1 / (2 zeta sqrt(1 - zeta^2))
+    assert float(ds["roll_rao_without_tank"].max()) == pytest.approx(1 / (2 * 0.05 * math.sqrt(1 - 0.05**2)), rel=1e-3)
+    tuning = tuning_study(ship, tank, [0.8, 1.0, 1.2], [0.01, 0.03])
+    assert np.all(np.isfinite(tuning.peak_roll_reduction))
+    # a larger tank does more at resonance
+    assert float(tuning.roll_reduction_at_w4.sel(tuning_ratio=1.0, mass_ratio=0.03)) > \
+        float(tuning.roll_reduction_at_w4.sel(tuning_ratio=1.0, mass_ratio=0.01))
+
+
+def test_retuned_tank_hits_its_targets(ship_tank):
+    ship, tank = ship_tank
+    for kind in ("lloyd", "neves2007"):
+        t = retuned_tank(replace(tank, formulation=kind), 0.95, 4000.0)
+        assert tank_coefficients(t).natural_frequency == pytest.approx(0.95, rel=1e-12)
+        assert t.fluid_mass == pytest.approx(4000.0, rel=1e-12)
+
+
+def test_info_reports_both_formulations_and_ship_numbers(ship_tank):
+    ship, tank = ship_tank
+    info = tank_info(tank, ship)
+    assert info["natural_frequency_lloyd"] != info["natural_frequency_neves2007"]
+    assert info["fluid_mass_fraction"] == pytest.approx(0.03)
+    assert info["gm_fluid"] == pytest.approx(ship.gm - info["free_surface_gm_loss"])
+
+
+def test_all_presets_load_with_source():
+    for name in TANK_PRESETS:
+        tank = tank_preset(name)
+        assert tank.source and tank.name == name
+
+
+@pytest.mark.parametrize("change,match", [
+    (dict(duct_height=0.0), "duct_height"),
+    (dict(reservoir_width=-0.1), "reservoir_width"),
+    (dict(fluid_height=1.2), "fluid above the reservoir top"),
+    (dict(duct_height=1.2), "duct is taller than the reservoirs"),
+    (dict(fluid_height=0.01), "duct must run full"),
+    (dict(formulation="stigter"), "formulation"),
+    (dict(damping_ratio=float("nan")), "damping_ratio"),
+])
+def test_impossible_geometry(change, match):
+    base = dict(duct_width=1.22, reservoir_width=0.19, duct_height=0.026, fluid_height=0.539, length=0.227,
+                reservoir_height=1.077)
+    with pytest.raises(ShiprollInputError, match=match):
+        UTank(**{**base, **change})
+
+
+def test_neves2007_formulation_refuses_a_shape_it_cannot_describe():
+    tank = UTank(duct_width=0.5, reservoir_width=0.2, duct_height=0.3, fluid_height=0.6, length=1.0, formulation="neves2007")
+    with pytest.raises(ShiprollInputError, match="use formulation = 'lloyd'"):
+        tank_coefficients(tank)
