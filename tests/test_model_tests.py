@@ -157,3 +157,11 @@ def test_forced_record_shorter_than_two_periods():
     t = np.linspace(0, 6, 600)
     with pytest.raises(ShiprollInputError, match="at least two"):
         analyse_forced(t, np.sin(1.36 * t), np.sin(1.36 * t), source="f.csv")
+
+
+def test_decay_kernel_against_solve_ivp_reference():
+    from shiproll.solvers._decay_kernel import decay_response
+
+    t, x = decay_record(0.08, 0.6, duration=30, n=1201)
+    fast = decay_response(0.0, t[1] - t[0], t.size, 0.2, 0.0, 1.3, 0.08, 0.6, 0.0, 8)
+    assert np.max(np.abs(fast - x)) < 1e-8

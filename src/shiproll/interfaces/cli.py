@@ -369,6 +369,8 @@ def tank_info_command(file, preset, formulation, as_json):
 @out_option()
 def tank_response_command(file, preset, frequencies, as_json, out):
     """Tank angle and moment per unit prescribed roll over frequency (seed 001 eqs. 7-12)."""
+    import numpy as np
+
     from shiproll.studies.tank import tank_response
 
     utank, _ = _tank_input(file, preset)
@@ -376,7 +378,7 @@ def tank_response_command(file, preset, frequencies, as_json, out):
     ds = tank_response(utank, _frequencies(frequencies))
     if out:
         write_result(ds, out, "tank_response")
-    i = int(ds["moment_ratio"].argmax())
+    i = int(np.argmax(ds["moment_ratio"].values))
     _emit({"natural_frequency": ds.attrs["natural_frequency"], "peak_moment_ratio": float(ds["moment_ratio"][i]),
            "peak_frequency": float(ds["frequency"][i]), "out": str(out) if out else None}, as_json)
 
@@ -471,7 +473,7 @@ def decay(file, angle_unit, amplitude, cubic, no_ode_fit, as_json, plot):
     if plot:
         from shiproll.interfaces import figures
 
-        figures.decay_analysis(cols["time"], cols["angle"] * scale - 0, result, angle_unit, plot)
+        figures.decay_analysis(cols["time"], cols["angle"] * scale, result, angle_unit, plot)
     _emit(result.summary(angle_unit), as_json)
 
 

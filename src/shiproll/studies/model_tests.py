@@ -8,13 +8,13 @@ from importlib.resources import files
 
 import numpy as np
 import xarray as xr
-from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares, minimize_scalar
 
 from shiproll.descriptions import GRAVITY
 from shiproll.descriptions.tank import UTank
 from shiproll.errors import ShiprollInputError
 from shiproll.models.tank import prescribed_roll_response, tank_coefficients
+from shiproll.solvers._decay_kernel import decay_response
 from shiproll.solvers.signals import (
     check_record,
     dominant_frequency,
@@ -144,26 +144,26 @@ def analyse_decay(t, angle, source: str = "record", amplitude: float | None = No
 
 
 def _decay_ode_fit(t, x, times, values, w, p1, p2, cubic, samples_per_period=40):
-    """Second method: least-squares fit of the decay ODE itself to the (baseline-free) record."""
+    """Second method: least-squares fit of the decay ODE itself to the (baseline-free) record.
+
+    The model is integrated by the compiled fixed-step RK4 kernel on a uniform grid (40 points a
+    period, 8 RK4 steps between points: errors ~1e-9 of the amplitude), over the span of the
+    extrema used by the decrement method (200 periods at most).
+    """
     period = 2 * math.pi / w
     start, stop = times[0], min(times[-1], times[0] + 200 * period)  # the first 200 periods at most
-    n = int(min(max((stop - start) / period * samples_per_period, 50), 4000))
+    n = int(min(max((stop - start) / period * samples_per_period, 50), 8000))
     tt = np.linspace(start, stop, n)
     xx = np.interp(tt, t, x)
+    dt = tt[1] - tt[0]
 
-    def model(params):
+    def residual(params):
         wn, q1, q2, x0, v0 = params[:5]
         q3 = params[5] if cubic else 0.0
-
-        def f(_, y):
-            v = y[1]
-            return [v, -q1 * v - q2 * v * abs(v) - q3 * v**3 - wn * wn * y[0]]
-
-        sol = solve_ivp(f, (start, stop), [x0, v0], t_eval=tt, rtol=1e-8, atol=1e-12 * max(abs(x0), 1e-12))
-        return sol.y[0] if sol.success and sol.y.shape[1] == tt.size else np.full(tt.size, 1e6)
+        return decay_response(start, dt, n, x0, v0, wn, q1, q2, q3, 8) - xx
 
     p0 = [w, max(p1, 0.0), max(p2, 0.0), values[0], 0.0] + ([0.0] if cubic else [])
-    res = least_squares(lambda p: model(p) - xx, p0, x_scale="jac", max_nfev=200)
+    res = least_squares(residual, p0, x_scale="jac", max_nfev=400)
     out = {"natural_frequency": float(res.x[0]), "p1": float(res.x[1]), "p2": float(res.x[2]),
            "rms_residual": float(np.sqrt(np.mean(res.fun**2))), "converged": bool(res.success)}
     if cubic:
@@ -189,7 +189,8 @@ def analyse_forced(t, motion, moment, source: str = "record") -> dict:
     if not np.isfinite(guess) or guess <= 0:
         raise ShiprollInputError(f"{source}: no oscillation found in the motion")
     mask, count = whole_periods(t, guess, source)
-    w = refine_frequency(t[mask], phi[mask], guess)
+    step = max(1, int(mask.sum()) // 50000)  # the frequency is refined on a decimated copy
+    w = refine_frequency(t[mask][::step], phi[mask][::step], guess)
     mask, count = whole_periods(t, w, source)
     a_phi, ph_phi, _, r_phi = harmonic_fit(t[mask], phi[mask], w)
     a_m, ph_m, _, r_m = harmonic_fit(t[mask], m[mask], w)
