@@ -40,7 +40,6 @@ def test_tank_info_formulation_override(capsys):
 
 
 def test_tank_info_from_study_file_with_ship(capsys):
-    code, out, _ = run(capsys, "tank", "info", "--preset", "omae2011", "--json")
     from shiproll.descriptions.presets import preset_path
 
     code, out, _ = run(capsys, "tank", "info", preset_path("trawler-tank"), "--json")
@@ -76,6 +75,7 @@ def test_decay_cli_degrees_and_radians(capsys, tmp_path):
     assert code == 0 and deg["p1"] == pytest.approx(0.08, rel=0.03) and deg["p2"] == pytest.approx(0.6, rel=0.03)
     assert (tmp_path / "d.png").stat().st_size > 0
     assert {"natural_frequency", "p1", "p2", "equivalent_damping_ratio"} <= set(deg)
+    assert abs(deg["methods_relative_difference"]["p2"]) < 0.05
     code, out, _ = run(capsys, "decay", write_decay(tmp_path / "r.csv", unit="rad"), "--angle-unit", "rad", "--json", "--no-ode-fit")
     rad = json.loads(out)
     assert rad["p2"] == pytest.approx(deg["p2"], rel=1e-6)  # p2 is per radian whatever the file's unit

@@ -3,7 +3,7 @@ validation of the linear tank theory against the CEHIPAR measurements (Tables A.
 
 import csv
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib.resources import files
 
 import numpy as np
@@ -58,6 +58,10 @@ class DecayResult:
         out["amplitude_unit"] = angle_unit
         out["extrema"] = int(self.extremum_values.size)
         out["ode_fit"] = self.ode_fit
+        if self.ode_fit:  # the two methods compared: (ODE fit - decrement method) / decrement method
+            out["methods_relative_difference"] = {
+                k: (self.ode_fit[k] - getattr(self, k)) / getattr(self, k) if getattr(self, k) else None
+                for k in ("natural_frequency", "p1", "p2")}
         out["units"] = {"natural_frequency": "rad/s", "p1": "1/s", "p2": "1/rad", "p3": "s/rad^2"}
         return out
 
@@ -263,7 +267,7 @@ def validate_tank(tank: UTank, tables: xr.Dataset, fit_amplitude: float = 5.0) -
     freq = tables["frequency"].values
 
     def residual(z_d, amp):
-        shifted = UTank(**{**tank.__dict__, "duct_height_above_roll_axis": z_d})
+        shifted = replace(tank, duct_height_above_roll_axis=z_d)
         sub = tables.sel(amplitude=amp)
         measured = fluid_moment(_polar(sub.total_rao, sub.total_phase_deg), _polar(sub.empty_rao, sub.empty_phase_deg),
                                 frozen_fluid_moment(shifted, freq))
@@ -301,7 +305,7 @@ def validate_tank(tank: UTank, tables: xr.Dataset, fit_amplitude: float = 5.0) -
                "fitted_duct_height_above_roll_axis": z_d},
     )
     fine = np.linspace(0.05, 1.1 * float(freq.max()), 400)
-    shifted = UTank(**{**tank.__dict__, "duct_height_above_roll_axis": z_d})
+    shifted = replace(tank, duct_height_above_roll_axis=z_d)
     _, curve = prescribed_roll_response(tank_coefficients(shifted), fine)
     ds = ds.assign_coords(frequency_fine=coordinate(fine, "frequency_fine", "roll frequency (model scale)", "rad/s"))
     ds["theory_curve_rao"] = ("frequency_fine", np.abs(curve), {"long_name": "linear theory fluid moment", "units": "N m/rad"})
