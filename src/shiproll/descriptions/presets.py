@@ -28,6 +28,21 @@ def tank_preset(name: str):
     return UTank.from_mapping({**table, "name": name}, f"preset {name}")
 
 
+HULL_PRESETS = ("box", "wigley")
+
+
+def hull_preset(name: str):
+    """Bundled analytic hulls: ``box`` (20 x 6 x 3 m barge) and ``wigley`` (L 100 m, B 10 m,
+    T 6.25 m, depth 9.375 m: the classic B/L = 0.1, T/L = 0.0625 model)."""
+    from shiproll.descriptions.hull import box_barge, wigley_hull
+
+    if name == "box":
+        return box_barge(20.0, 6.0, 3.0)
+    if name == "wigley":
+        return wigley_hull(100.0, 10.0, 6.25)
+    raise ShiprollInputError(f"--preset: expected one of {list(HULL_PRESETS)}, received {name!r}")
+
+
 def preset_path(name: str) -> Path:
     if name not in PRESETS:
         raise ShiprollInputError(f"--preset: expected one of {sorted(PRESETS)}, received {name!r}")

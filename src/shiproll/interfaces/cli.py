@@ -564,6 +564,83 @@ def validate(case, as_json, out_dir):
                    f"measured/theory peak {float(sub.peak_ratio):.2f}")
 
 
+@cli.group()
+def hull():
+    """Hull form to restoring: hydrostatics and GZ from offsets (issue 4, calm water so far)."""
+
+
+def _hull_input(file, preset):
+    from shiproll.descriptions.hull import read_offsets
+    from shiproll.descriptions.presets import hull_preset
+
+    if (file is None) == (preset is None):
+        raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
+    return hull_preset(preset) if preset else read_offsets(file)
+
+
+hull_options = [
+    click.argument("file", required=False, type=click.Path(path_type=Path)),
+    click.option("--preset", help="A bundled hull: box, wigley."),
+    click.option("--draft", type=FLOAT, help="Draft [m] (or give --displacement)."),
+    click.option("--displacement", type=FLOAT, help="Mass displacement [kg] (or give --draft)."),
+    click.option("--kg", type=FLOAT, required=True, help="Height of G above the baseline [m]."),
+    click.option("--density", type=FLOAT, default=1025.0, show_default=True, help="Water density [kg/m^3]."),
+]
+
+
+def _with_hull_options(fn):
+    for option in reversed(hull_options):
+        fn = option(fn)
+    return fn
+
+
+@hull.command("info")
+@_with_hull_options
+@json_option
+def hull_info(file, preset, draft, displacement, kg, density, as_json):
+    """Calm-water hydrostatics: volume, KB, BM, GM, waterplane area and centres.
+
+    FILE is an offsets CSV with a header x,z,y (station from the aft perpendicular, height above
+    the baseline, half-breadth; each section bottom to top).
+    """
+    from shiproll.studies.hull import hydrostatics
+
+    offsets = _hull_input(file, preset)
+    _finite(kg, "--kg")
+    _positive(density, "--density")
+    _emit(hydrostatics(offsets, kg, draft, displacement, density), as_json)
+
+
+@hull.command("gz")
+@_with_hull_options
+@click.option("--angles", default="0:80:1", show_default=True, help="Heel angles START:STOP:STEP [deg].")
+@click.option("--free-trim", is_flag=True, help="Balance trim as well as sinkage at each heel.")
+@json_option
+@out_option()
+def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, as_json, out):
+    """GZ curve to large heel, sinkage (and trim) balanced at each angle."""
+    import numpy as np
+
+    from shiproll.studies.hull import gz_curve
+
+    try:
+        start, stop, step = (float(v) for v in angles.split(":"))
+    except ValueError:
+        raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
+    if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
+        raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
+    offsets = _hull_input(file, preset)
+    out = check_out_path(out) if out else None
+    ds = gz_curve(offsets, _finite(kg, "--kg"), np.arange(start, stop + 0.5 * step, step), draft, displacement,
+                  _positive(density, "--density"), free_trim)
+    if out:
+        write_result(ds, out, "gz_curve")
+    _emit({"heel_deg": ds["heel"].values.tolist(), "gz": ds["gz"].values.tolist(), "gm": ds.attrs["gm"],
+           "angle_of_vanishing_stability": ds.attrs["angle_of_vanishing_stability"], "max_gz": ds.attrs["max_gz"],
+           "heel_at_max_gz": ds.attrs["heel_at_max_gz"], "problems": ds.attrs["problems"],
+           "out": str(out) if out else None}, as_json)
+
+
 def _progress_factory():
     """A context-manager factory giving a progress(done, total) callback drawn on stderr."""
 

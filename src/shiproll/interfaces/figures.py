@@ -182,3 +182,17 @@ def decay_analysis(t, angle, result, unit, path):
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
     return _save(fig, path)
+
+
+def gz_curve(ds, path):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(ds["heel"], ds["gz"], "k-")
+    ax.axhline(0, color="0.6", lw=0.8)
+    gm = ds.attrs["gm"]
+    ax.plot([0, 57.3], [0, gm], ":", color="0.5", label=f"GM = {gm:.3f} m at 1 rad")
+    ax.set_xlabel("heel [deg]")
+    ax.set_ylabel("GZ [m]")
+    ax.set_title(f"GZ, calm water; vanishing stability at {ds.attrs['angle_of_vanishing_stability']:.1f} deg", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)

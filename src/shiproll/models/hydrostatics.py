@@ -1,0 +1,120 @@
+"""Hydrostatics of a hull from its offsets: immersed volume and centres at any heel, trim and
+waterline, calm-water particulars, and the righting arm GZ with sinkage (and trim) balanced.
+
+Frame and signs (stated once): ship axes x forward from the aft perpendicular, y to port, z up
+from the baseline. Heel phi > 0 lifts the port side. A point's height in the earth frame is
+zeta = z cos(phi) cos(theta) + y sin(phi) - (x - x_ref) sin(theta) ... to first order in trim; the
+exact rotation used is phi about x, then theta (bow down positive) about the heeled y axis. The
+water surface is zeta = d. GZ = (horizontal position of G) - (that of B) in the heeled frame, so
+that GZ ~ GM phi for small phi (tested against the box barge's wall-sided formula).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from shiproll.descriptions.hull import HullOffsets
+
+
+def section_polygon(z: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Closed polygon (N, 2) of a full section in (y, z), starboard up one side, port down the other."""
+    starboard = np.column_stack([-y, z])
+    port = np.column_stack([y[::-1], z[::-1]])
+    pts = np.vstack([[0.0, z[0]], starboard, port])  # from the keel point on the centreline
+    return pts
+
+
+def clip_below(poly: np.ndarray, normal: np.ndarray, level: float) -> np.ndarray:
+    """Part of a polygon where normal . p <= level (Sutherland-Hodgman for one half-plane)."""
+    s = poly @ normal - level
+    out = []
+    n = len(poly)
+    for i in range(n):
+        p, q = poly[i], poly[(i + 1) % n]
+        sp, sq = s[i], s[(i + 1) % n]
+        if sp <= 0:
+            out.append(p)
+        if (sp < 0 < sq) or (sq < 0 < sp):
+            out.append(p + (q - p) * (sp / (sp - sq)))
+    return np.array(out) if out else np.zeros((0, 2))
+
+
+def polygon_area_centroid(poly: np.ndarray):
+    """Area and centroid (y, z) of a simple polygon (shoelace)."""
+    if len(poly) < 3:
+        return 0.0, 0.0, 0.0
+    y, z = poly[:, 0], poly[:, 1]
+    y1, z1 = np.roll(y, -1), np.roll(z, -1)
+    cross = y * z1 - y1 * z
+    area = 0.5 * cross.sum()
+    if abs(area) < 1e-300:
+        return 0.0, 0.0, 0.0
+    cy = ((y + y1) * cross).sum() / (6 * area)
+    cz = ((z + z1) * cross).sum() / (6 * area)
+    return abs(area), cy, cz
+
+
+@dataclass(frozen=True)
+class Immersion:
+    """Immersed volume [m^3] and centre of buoyancy (x, y, z) [m] in ship axes."""
+
+    volume: float
+    centre: np.ndarray
+
+
+class HullGeometry:
+    """Section polygons of a hull, ready for clipping by inclined water planes."""
+
+    def __init__(self, offsets: HullOffsets):
+        self.offsets = offsets
+        self.x = offsets.stations
+        self.polygons = [section_polygon(z, y) for z, y in offsets.sections]
+
+    def immersion(self, level, heel: float = 0.0, trim: float = 0.0, x_ref: float = 0.0) -> Immersion:
+        """Volume and centre below the water surface.
+
+        ``level`` is the water-surface height d above the baseline at x = x_ref (upright, untrimmed
+        it is the draft); a scalar, or an array of one value per station (a wave surface).
+        In the section plane at station x the surface is y sin(phi) + z cos(phi) = d(x) / cos(theta)
+        + (x - x_ref) tan(theta) (trim theta bow down positive, small-angle consistent).
+        """
+        levels = np.broadcast_to(np.asarray(level, dtype=float), self.x.shape)
+        normal = np.array([np.sin(heel), np.cos(heel)])
+        area = np.empty(self.x.size)
+        cy = np.empty(self.x.size)
+        cz = np.empty(self.x.size)
+        for i, (xs, poly) in enumerate(zip(self.x, self.polygons)):
+            d = levels[i] / np.cos(trim) + (xs - x_ref) * np.tan(trim)
+            a, y, z = polygon_area_centroid(clip_below(poly, normal, d))
+            area[i], cy[i], cz[i] = a, y, z
+        volume = float(np.trapezoid(area, self.x))
+        if volume <= 0:
+            return Immersion(0.0, np.zeros(3))
+        centre = np.array([np.trapezoid(area * self.x, self.x), np.trapezoid(area * cy, self.x),
+                           np.trapezoid(area * cz, self.x)]) / volume
+        return Immersion(volume, centre)
+
+    def waterplane(self, draft: float):
+        """Upright waterplane at ``draft``: area [m^2], centre of flotation x_F [m], transverse and
+        longitudinal second moments I_T, I_L about the centreline and about x_F [m^4]."""
+        half = np.array([self.offsets.half_breadth(i, draft) for i in range(self.x.size)])
+        # exact integrals for a half-breadth linear between stations (the model of the hull)
+        h = np.diff(self.x)
+        y0, y1, x0, x1 = half[:-1], half[1:], self.x[:-1], self.x[1:]
+        area = 2 * np.sum(h * (y0 + y1) / 2)
+        moment = 2 * np.sum(h * (y0 * (2 * x0 + x1) + y1 * (x0 + 2 * x1)) / 6)
+        x_f = moment / area if area > 0 else np.nan
+        i_t = (2.0 / 3.0) * np.sum(h * (y0**3 + y0**2 * y1 + y0 * y1**2 + y1**3) / 4)
+        u0, u1 = x0 - x_f, x1 - x_f  # integral of y (x - x_f)^2 with y and x linear over each interval
+        i_l = 2 * np.sum(h * (y0 * (3 * u0**2 + 2 * u0 * u1 + u1**2) + y1 * (u0**2 + 2 * u0 * u1 + 3 * u1**2)) / 12)
+        return area, x_f, i_t, i_l
+
+
+def transverse_direction(heel: float) -> np.ndarray:
+    """Earth-horizontal unit vector across the ship, in ship axes (x, y, z)."""
+    return np.array([0.0, np.cos(heel), -np.sin(heel)])
+
+
+def longitudinal_direction(heel: float, trim: float) -> np.ndarray:
+    """Earth-horizontal unit vector along the ship, in ship axes (perpendicular to the surface normal)."""
+    return np.array([np.cos(trim), np.sin(trim) * np.sin(heel), np.sin(trim) * np.cos(heel)])

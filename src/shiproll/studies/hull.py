@@ -1,0 +1,135 @@
+"""Hull studies (issue 4, first part): calm-water hydrostatics and the GZ curve to large heel,
+sinkage (and, when asked, trim) balanced at each angle."""
+
+import math
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq, root
+
+from shiproll.descriptions.hull import HullOffsets
+from shiproll.errors import ShiprollInputError
+from shiproll.models.hydrostatics import HullGeometry, longitudinal_direction, transverse_direction
+from shiproll.studies.provenance import coordinate, provenance
+
+SEA_WATER = 1025.0  # [kg/m^3]
+
+
+def _draft_for_volume(geom: HullGeometry, volume: float, source: str) -> float:
+    top = geom.offsets.depth
+    bottom = float(min(z[0] for z, _ in geom.offsets.sections))
+    full = geom.immersion(top).volume
+    if not 0 < volume < full:
+        raise ShiprollInputError(
+            f"{source}: the hull cannot float at {volume:.6g} m^3: it displaces {full:.6g} m^3 at its deck edge ({top:g} m)")
+    return brentq(lambda d: geom.immersion(d).volume - volume, bottom, top, xtol=1e-12)
+
+
+def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, displacement: float | None = None,
+                 density: float = SEA_WATER) -> dict:
+    """Upright calm-water particulars at a draft [m] or a mass displacement [kg] (give one).
+
+    Returns volume [m^3], displacement [kg], draft, kb, bm, gm, bm_l, gm_l [m], lcb and lcf [m from
+    the aft perpendicular], waterplane_area [m^2], waterplane inertias i_t, i_l [m^4].
+    """
+    source = offsets.source or offsets.name
+    if (draft is None) == (displacement is None):
+        raise ShiprollInputError(f"{source}: give exactly one of draft, displacement")
+    geom = HullGeometry(offsets)
+    if draft is None:
+        if not displacement > 0:
+            raise ShiprollInputError(f"displacement: expected a value > 0 kg, received {displacement!r}")
+        draft = _draft_for_volume(geom, displacement / density, source)
+    elif not 0 < draft < offsets.depth:
+        raise ShiprollInputError(f"draft: expected 0 < draft < depth {offsets.depth:g} m, received {draft!r}")
+    imm = geom.immersion(draft)
+    if imm.volume <= 0:
+        raise ShiprollInputError(f"{source}: nothing is immersed at draft {draft:g} m")
+    area, x_f, i_t, i_l = geom.waterplane(draft)
+    kb = float(imm.centre[2])
+    bm, bm_l = i_t / imm.volume, i_l / imm.volume
+    return {
+        "volume": imm.volume, "displacement": imm.volume * density, "draft": float(draft),
+        "kb": kb, "bm": bm, "gm": kb + bm - kg, "bm_l": bm_l, "gm_l": kb + bm_l - kg,
+        "lcb": float(imm.centre[0]), "lcf": float(x_f), "waterplane_area": float(area), "i_t": float(i_t),
+        "i_l": float(i_l), "kg": kg, "density": density,
+    }
+
+
+def _balance(geom, volume, heel, lcg, kg, free_trim, guess):
+    """Water level d (and trim) that float ``volume`` at ``heel`` (with LCB under LCG if free_trim)."""
+    if not free_trim:
+        def f(d):
+            return geom.immersion(d, heel).volume - volume
+
+        lo, hi = -geom.offsets.depth * 2, geom.offsets.depth * 3
+        d = brentq(f, lo, hi, xtol=1e-12)
+        return d, 0.0
+    g = np.array([lcg, 0.0, kg])
+
+    def equations(p):
+        d, trim = p
+        imm = geom.immersion(d, heel, trim, lcg)
+        lever = (imm.centre - g) @ longitudinal_direction(heel, trim)
+        return [imm.volume / volume - 1.0, lever / geom.offsets.length]
+
+    sol = root(equations, guess, method="hybr", options={"xtol": 1e-12})
+    if not sol.success:
+        raise FloatingPointError(f"no trim equilibrium at heel {math.degrees(heel):.1f} deg: {sol.message}")
+    return float(sol.x[0]), float(sol.x[1])
+
+
+def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = None, displacement: float | None = None,
+             density: float = SEA_WATER, free_trim: bool = False) -> xr.Dataset:
+    """Righting arm GZ [m] against heel, the ship balanced in sinkage (and trim if ``free_trim``).
+
+    GZ = (horizontal position of G) - (that of B) across the heeled ship, positive when righting.
+    A heel at which no balance is found is NaN with its reason in attrs (a recorded outcome).
+    """
+    base = hydrostatics(offsets, kg, draft, displacement, density)
+    geom = HullGeometry(offsets)
+    volume = base["volume"]
+    lcg = base["lcb"]  # the loading floats upright on an even keel: LCG above LCB
+    heels = np.asarray(heel_deg, dtype=float)
+    gz = np.full(heels.size, np.nan)
+    level = np.full(heels.size, np.nan)
+    trims = np.full(heels.size, np.nan)
+    problems = []
+    guess = [base["draft"], 0.0]
+    for i, h in enumerate(heels):
+        phi = math.radians(h)
+        try:
+            d, trim = _balance(geom, volume, phi, lcg, kg, free_trim, guess)
+        except (ValueError, FloatingPointError) as exc:
+            problems.append(f"{h:g} deg: {exc}")
+            continue
+        guess = [d, trim]
+        imm = geom.immersion(d, phi, trim, lcg)
+        arm = (np.array([lcg, 0.0, kg]) - imm.centre) @ transverse_direction(phi)
+        gz[i], level[i], trims[i] = arm, d, trim
+    ds = xr.Dataset(
+        {"gz": ("heel", gz, {"long_name": "righting arm GZ", "units": "m"}),
+         "water_level": ("heel", level, {"long_name": "water surface height above the baseline at LCG (sinkage balance)", "units": "m"}),
+         "trim": ("heel", np.degrees(trims), {"long_name": "trim, bow down positive", "units": "deg"})},
+        coords={"heel": coordinate(heels, "heel", "heel angle, port side up", "deg")},
+        attrs={**provenance("gz_curve", {"hull": offsets.name, "kg": kg, "draft": base["draft"], "density": density,
+                                         "free_trim": free_trim}, {"integration": "trapezoid over stations, exact polygons"}),
+               "gm": base["gm"], "problems": "; ".join(problems) or "none"},
+    )
+    ds.attrs["angle_of_vanishing_stability"] = vanishing_angle(heels, gz)
+    ds.attrs["max_gz"] = float(np.nanmax(gz)) if np.isfinite(gz).any() else math.nan
+    ds.attrs["heel_at_max_gz"] = float(heels[int(np.nanargmax(gz))]) if np.isfinite(gz).any() else math.nan
+    return ds
+
+
+def vanishing_angle(heel_deg: np.ndarray, gz: np.ndarray) -> float:
+    """First heel [deg] past the maximum where GZ falls through zero (linear interpolation; NaN if none)."""
+    ok = np.isfinite(gz)
+    h, g = heel_deg[ok], gz[ok]
+    if g.size < 2:
+        return math.nan
+    start = int(np.argmax(g))
+    for i in range(start, g.size - 1):
+        if g[i] > 0 >= g[i + 1]:
+            return float(h[i] + (h[i + 1] - h[i]) * g[i] / (g[i] - g[i + 1]))
+    return math.nan

@@ -1,0 +1,121 @@
+"""Calm-water hydrostatics and GZ from offsets (issue 4, first part): exact checks, convergence, bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from shiproll.descriptions.hull import HullOffsets, box_barge, read_offsets, wigley_hull
+from shiproll.errors import ShiprollInputError
+from shiproll.models.hydrostatics import HullGeometry
+from shiproll.studies.hull import gz_curve, hydrostatics
+
+
+def test_box_barge_kb_bm_gm():
+    h = hydrostatics(box_barge(20, 6, 3), kg=2.0, draft=1.5)
+    assert h["volume"] == pytest.approx(20 * 6 * 1.5)
+    assert h["kb"] == pytest.approx(0.75)
+    assert h["bm"] == pytest.approx(6**2 / (12 * 1.5))
+    assert h["gm"] == pytest.approx(0.75 + 2.0 - 2.0)
+    assert h["bm_l"] == pytest.approx(20**2 / (12 * 1.5))
+    assert h["waterplane_area"] == pytest.approx(120.0) and h["lcf"] == pytest.approx(10.0)
+
+
+def test_box_barge_wall_sided_gz_up_to_deck_edge_immersion():
+    b, draft, kg = box_barge(20, 6, 3), 1.5, 2.0
+    h = hydrostatics(b, kg, draft)
+    heel = np.arange(0, 26, 1.0)  # deck edge immerses at atan(2 (D - T) / B) = 26.6 deg
+    ds = gz_curve(b, kg, heel, draft)
+    phi = np.radians(heel)
+    wall = np.sin(phi) * (h["gm"] + 0.5 * h["bm"] * np.tan(phi) ** 2)
+    assert np.max(np.abs(ds.gz.values - wall)) < 1e-12
+
+
+def test_symmetric_hull_has_no_heel_moment_upright_and_gz_is_odd():
+    w = wigley_hull(100, 10, 6.25, stations=21, points=21)
+    ds = gz_curve(w, 4.0, [-30, -10, 0, 10, 30], draft=6.25)
+    g = ds.gz.values
+    assert abs(g[2]) < 1e-12
+    assert g[0] == pytest.approx(-g[4], abs=1e-12) and g[1] == pytest.approx(-g[3], abs=1e-12)
+
+
+def test_wigley_volume_and_centres_converge():
+    errors = []
+    for n in (11, 21, 41, 81):
+        h = hydrostatics(wigley_hull(100, 10, 6.25, stations=n, points=n), kg=4.0, draft=6.25)
+        errors.append(abs(h["volume"] / (4 * 100 * 10 * 6.25 / 9) - 1))
+        assert h["lcb"] == pytest.approx(50.0, abs=1e-9)
+    assert h["kb"] == pytest.approx(5 * 6.25 / 8, rel=1e-4)
+    orders = [math.log2(errors[i] / errors[i + 1]) for i in range(len(errors) - 1)]
+    assert all(o > 1.9 for o in orders)  # trapezoid rule: second order
+    assert errors[-1] < 3e-4
+
+
+def test_draft_from_displacement_round_trip():
+    w = wigley_hull(100, 10, 6.25)
+    by_draft = hydrostatics(w, 4.0, draft=5.0)
+    by_mass = hydrostatics(w, 4.0, displacement=by_draft["displacement"])
+    assert by_mass["draft"] == pytest.approx(5.0, abs=1e-9)
+
+
+def test_free_trim_keeps_symmetric_hull_level_and_conserves_volume():
+    w = wigley_hull(100, 10, 6.25, stations=21, points=21)
+    ds = gz_curve(w, 4.0, [0, 20, 40], draft=6.25, free_trim=True)
+    fixed = gz_curve(w, 4.0, [0, 20, 40], draft=6.25)
+    assert np.allclose(ds.trim.values, 0.0, atol=1e-8)  # fore-aft symmetric: no trim
+    assert np.allclose(ds.gz.values, fixed.gz.values, atol=1e-9)
+
+
+def test_immersion_volume_independent_of_heel_at_balance():
+    w = wigley_hull(100, 10, 6.25, stations=21, points=21)
+    geom = HullGeometry(w)
+    v0 = geom.immersion(6.25).volume
+    ds = gz_curve(w, 4.0, [35.0], draft=6.25)
+    assert geom.immersion(float(ds.water_level[0]), math.radians(35)).volume == pytest.approx(v0, rel=1e-10)
+
+
+def test_offsets_csv_round_trip(tmp_path):
+    b = box_barge(10, 4, 2, stations=5)
+    rows = ["x,z,y"] + [f"{x},{z},{y}" for x, (zs, ys) in zip(b.stations[::-1], b.sections[::-1]) for z, y in zip(zs, ys)]
+    path = tmp_path / "box.csv"
+    path.write_text("\n".join(rows) + "\n")
+    hull = read_offsets(path)  # stations in any order
+    assert hydrostatics(hull, 1.0, draft=1.0)["volume"] == pytest.approx(40.0)
+
+
+@pytest.mark.parametrize("rows,match", [
+    ("x,z,y\n0,0,1\n0,1,1\n1,0,1\n1,1,1\n", "at least three stations"),
+    ("x,z,y\n0,0,1\n0,1,-1\n1,0,1\n1,1,1\n2,0,1\n2,1,1\n", "negative half-breadth"),
+    ("x,z,y\n0,0,1\n0,1,1\n1,0,1\n1,1,1\n1,0.5,1\n2,0,1\n2,1,1\n", "crossing"),
+    ("x,z,y\n0,0,1\n1,0,1\n1,1,1\n2,0,1\n2,1,1\n", "at least two"),
+    ("x,y\n0,1\n", "expected columns x, z, y"),
+    ("x,z,y\n0,0,a\n", "expected numbers"),
+])
+def test_bad_offsets(tmp_path, rows, match):
+    path = tmp_path / "bad.csv"
+    path.write_text(rows)
+    with pytest.raises(ShiprollInputError, match=match) as info:
+        read_offsets(path)
+    assert str(path) in str(info.value)
+
+
+def test_loading_the_hull_cannot_float_at():
+    with pytest.raises(ShiprollInputError, match="cannot float"):
+        hydrostatics(box_barge(20, 6, 3), kg=2.0, displacement=1e7)
+    with pytest.raises(ShiprollInputError, match="draft"):
+        hydrostatics(box_barge(20, 6, 3), kg=2.0, draft=4.0)
+
+
+def test_cli_hull_info_and_gz(capsys):
+    import json
+
+    from shiproll.interfaces.cli import main
+
+    assert main(["hull", "info", "--preset", "box", "--draft", "1.5", "--kg", "2", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert {"volume", "kb", "bm", "gm", "waterplane_area"} <= set(info) and info["gm"] == pytest.approx(0.75)
+    assert main(["hull", "gz", "--preset", "box", "--draft", "1.5", "--kg", "2", "--angles", "0:80:1", "--json"]) == 0
+    gz = json.loads(capsys.readouterr().out)
+    assert len(gz["heel_deg"]) == 81 and gz["gz"][0] == pytest.approx(0.0, abs=1e-12)
+    assert main(["hull", "gz", "--preset", "box", "--kg", "2", "--json"]) == 2
+    assert "exactly one of draft, displacement" in capsys.readouterr().err
