@@ -119,3 +119,37 @@ def test_cli_hull_info_and_gz(capsys):
     assert len(gz["heel_deg"]) == 81 and gz["gz"][0] == pytest.approx(0.0, abs=1e-12)
     assert main(["hull", "gz", "--preset", "box", "--kg", "2", "--json"]) == 2
     assert "exactly one of draft, displacement" in capsys.readouterr().err
+
+
+def test_box_gm_unchanged_by_a_wave_of_zero_height():
+    from shiproll.studies.hull import WaveProfile, gm_on_wave
+
+    assert gm_on_wave(box_barge(20, 6, 3), 2.0, WaveProfile(20.0, 0.0, 3.0), 1.5) == pytest.approx(0.75, abs=1e-8)
+
+
+@pytest.mark.parametrize("crest", [0.0, 10.0])
+def test_box_gm_on_a_wave_of_its_own_length(crest):
+    # wall-sided box: BM unchanged, KB = (T^2 + A^2/2) / (2T) -> GM rises by A^2 / (4T), crest or trough alike
+    from shiproll.studies.hull import WaveProfile, gm_on_wave
+
+    a, t = 0.5, 1.5
+    assert gm_on_wave(box_barge(20, 6, 3), 2.0, WaveProfile(20.0, 2 * a, crest), t) == pytest.approx(0.75 + a**2 / (4 * t), abs=1e-7)
+
+
+def test_gm_along_wave_is_symmetric_for_a_symmetric_hull(capsys, tmp_path):
+    import json
+
+    from shiproll.interfaces.cli import main
+    from shiproll.studies.hull import gm_along_wave
+
+    ds = gm_along_wave(wigley_hull(100, 10, 6.25, stations=21, points=21), 5.0, 100.0, 5.0, 8, draft=6.25)
+    gm = ds.gm.values  # crest at 0, 12.5, ..., 87.5 m: mirror pairs about amidships (50 m)
+    assert gm[1] == pytest.approx(gm[7], rel=1e-7) and gm[2] == pytest.approx(gm[6], rel=1e-7)
+    assert ds.attrs["delta_gm"] > 0
+    png = tmp_path / "gm.png"
+    assert main(["hull", "gm-wave", "--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-length", "20",
+                 "--wave-height", "1", "--positions", "4", "--json", "--out", str(png)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["gm_calm"] == pytest.approx(0.75) and png.stat().st_size > 0
+    assert main(["hull", "gz", "--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-length", "20", "--json"]) == 2
+    assert "both --wave-length and --wave-height" in capsys.readouterr().err

@@ -615,10 +615,14 @@ def hull_info(file, preset, draft, displacement, kg, density, as_json):
 @_with_hull_options
 @click.option("--angles", default="0:80:1", show_default=True, help="Heel angles START:STOP:STEP [deg].")
 @click.option("--free-trim", is_flag=True, help="Balance trim as well as sinkage at each heel.")
+@click.option("--wave-length", type=FLOAT, help="On a regular wave of this length [m] (heave and pitch balanced).")
+@click.option("--wave-height", type=FLOAT, help="Crest-to-trough wave height [m] (with --wave-length).")
+@click.option("--crest-x", type=FLOAT, help="Crest position from the aft perpendicular [m]; default amidships.")
 @json_option
 @out_option()
-def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, as_json, out):
-    """GZ curve to large heel, sinkage (and trim) balanced at each angle."""
+def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, wave_length, wave_height, crest_x,
+            as_json, out):
+    """GZ curve to large heel, sinkage (and trim) balanced at each angle; in calm water or on a wave."""
     import numpy as np
 
     from shiproll.studies.hull import gz_curve
@@ -631,14 +635,49 @@ def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, a
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
     offsets = _hull_input(file, preset)
     out = check_out_path(out) if out else None
+    wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
     ds = gz_curve(offsets, _finite(kg, "--kg"), np.arange(start, stop + 0.5 * step, step), draft, displacement,
-                  _positive(density, "--density"), free_trim)
+                  _positive(density, "--density"), free_trim, wave)
     if out:
         write_result(ds, out, "gz_curve")
     _emit({"heel_deg": ds["heel"].values.tolist(), "gz": ds["gz"].values.tolist(), "gm": ds.attrs["gm"],
            "angle_of_vanishing_stability": ds.attrs["angle_of_vanishing_stability"], "max_gz": ds.attrs["max_gz"],
            "heel_at_max_gz": ds.attrs["heel_at_max_gz"], "problems": ds.attrs["problems"],
            "out": str(out) if out else None}, as_json)
+
+
+def _wave_profile(offsets, wave_length, wave_height, crest_x):
+    from shiproll.studies.hull import WaveProfile
+
+    if wave_length is None and wave_height is None:
+        return None
+    if wave_length is None or wave_height is None:
+        raise ShiprollInputError("give both --wave-length and --wave-height, or neither")
+    crest = offsets.stations[0] + offsets.length / 2 if crest_x is None else _finite(crest_x, "--crest-x")
+    return WaveProfile(_positive(wave_length, "--wave-length"), _nonnegative(wave_height, "--wave-height"), crest)
+
+
+@hull.command("gm-wave")
+@_with_hull_options
+@click.option("--wave-length", type=FLOAT, required=True, help="Wave length [m].")
+@click.option("--wave-height", type=FLOAT, required=True, help="Crest-to-trough height [m].")
+@click.option("--positions", type=int, default=24, show_default=True, help="Crest positions over one wave length.")
+@json_option
+@out_option()
+def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wave_height, positions, as_json, out):
+    """GM along a wave passage (heave and pitch balanced at each crest position): dGM for the Mathieu studies."""
+    from shiproll.studies.hull import gm_along_wave
+
+    offsets = _hull_input(file, preset)
+    out = check_out_path(out) if out else None
+    if positions < 2:
+        raise ShiprollInputError(f"--positions: expected at least 2, received {positions}")
+    ds = gm_along_wave(offsets, _finite(kg, "--kg"), _positive(wave_length, "--wave-length"),
+                       _nonnegative(wave_height, "--wave-height"), positions, draft, displacement, _positive(density, "--density"))
+    if out:
+        write_result(ds, out, "gm_along_wave")
+    _emit({k: ds.attrs[k] for k in ("gm_calm", "gm_mean", "gm_max", "gm_min", "delta_gm")} |
+          {"crest_x": ds["crest_x"].values.tolist(), "gm": ds["gm"].values.tolist(), "out": str(out) if out else None}, as_json)
 
 
 def _progress_factory():

@@ -196,3 +196,28 @@ def gz_curve(ds, path):
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return _save(fig, path)
+
+
+def gm_along_wave(ds, path):
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.plot(ds["crest_x"], ds["gm"], "k.-")
+    ax.axhline(ds.attrs["gm_calm"], color="0.5", ls=":", label=f"calm water {ds.attrs['gm_calm']:.3f} m")
+    ax.set_xlabel("crest position from the aft perpendicular [m]")
+    ax.set_ylabel("GM [m]")
+    ax.set_title(f"GM along a wave passage: dGM = {ds.attrs['delta_gm']:.3f} m", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def gz_calm_crest_trough(curves, labels, path, title):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for ds, label, style in zip(curves, labels, ("k-", "b--", "r-.")):
+        ax.plot(ds["heel"], ds["gz"], style, label=f"{label} (GM {ds.attrs['gm']:.3f} m)")
+    ax.axhline(0, color="0.6", lw=0.8)
+    ax.set_xlabel("heel [deg]")
+    ax.set_ylabel("GZ [m]")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)

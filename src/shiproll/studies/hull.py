@@ -2,6 +2,7 @@
 sinkage (and, when asked, trim) balanced at each angle."""
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -56,11 +57,31 @@ def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, di
     }
 
 
-def _balance(geom, volume, heel, lcg, kg, free_trim, guess):
+@dataclass(frozen=True)
+class WaveProfile:
+    """A regular wave along the ship (head or following seas): eta(x) = A cos(k (x - crest_x)).
+
+    Hydrostatic (Froude-Krylov) pressure on the instantaneous wetted hull, without the Smith
+    correction; ``height`` = 2 A [m], ``length`` [m], ``crest_x`` [m from the aft perpendicular].
+    """
+
+    length: float
+    height: float
+    crest_x: float = 0.0
+
+    def elevation(self, x):
+        return 0.5 * self.height * np.cos(2 * math.pi / self.length * (np.asarray(x) - self.crest_x))
+
+
+def _levels(geom, d, wave):
+    return d if wave is None else d + wave.elevation(geom.x)
+
+
+def _balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
     """Water level d (and trim) that float ``volume`` at ``heel`` (with LCB under LCG if free_trim)."""
     if not free_trim:
         def f(d):
-            return geom.immersion(d, heel).volume - volume
+            return geom.immersion(_levels(geom, d, wave), heel).volume - volume
 
         lo, hi = -geom.offsets.depth * 2, geom.offsets.depth * 3
         d = brentq(f, lo, hi, xtol=1e-12)
@@ -69,7 +90,7 @@ def _balance(geom, volume, heel, lcg, kg, free_trim, guess):
 
     def equations(p):
         d, trim = p
-        imm = geom.immersion(d, heel, trim, lcg)
+        imm = geom.immersion(_levels(geom, d, wave), heel, trim, lcg)
         lever = (imm.centre - g) @ longitudinal_direction(heel, trim)
         return [imm.volume / volume - 1.0, lever / geom.offsets.length]
 
@@ -80,8 +101,9 @@ def _balance(geom, volume, heel, lcg, kg, free_trim, guess):
 
 
 def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = None, displacement: float | None = None,
-             density: float = SEA_WATER, free_trim: bool = False) -> xr.Dataset:
-    """Righting arm GZ [m] against heel, the ship balanced in sinkage (and trim if ``free_trim``).
+             density: float = SEA_WATER, free_trim: bool = False, wave: "WaveProfile | None" = None) -> xr.Dataset:
+    """Righting arm GZ [m] against heel, the ship balanced in sinkage (and trim if ``free_trim``),
+    in calm water or on a ``wave`` (then trim is always balanced: the ship sits on the wave).
 
     GZ = (horizontal position of G) - (that of B) across the heeled ship, positive when righting.
     A heel at which no balance is found is NaN with its reason in attrs (a recorded outcome).
@@ -96,15 +118,16 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
     trims = np.full(heels.size, np.nan)
     problems = []
     guess = [base["draft"], 0.0]
+    free_trim = free_trim or wave is not None
     for i, h in enumerate(heels):
         phi = math.radians(h)
         try:
-            d, trim = _balance(geom, volume, phi, lcg, kg, free_trim, guess)
+            d, trim = _balance(geom, volume, phi, lcg, kg, free_trim, guess, wave)
         except (ValueError, FloatingPointError) as exc:
             problems.append(f"{h:g} deg: {exc}")
             continue
         guess = [d, trim]
-        imm = geom.immersion(d, phi, trim, lcg)
+        imm = geom.immersion(_levels(geom, d, wave), phi, trim, lcg)
         arm = (np.array([lcg, 0.0, kg]) - imm.centre) @ transverse_direction(phi)
         gz[i], level[i], trims[i] = arm, d, trim
     ds = xr.Dataset(
@@ -113,8 +136,10 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
          "trim": ("heel", np.degrees(trims), {"long_name": "trim, bow down positive", "units": "deg"})},
         coords={"heel": coordinate(heels, "heel", "heel angle, port side up", "deg")},
         attrs={**provenance("gz_curve", {"hull": offsets.name, "kg": kg, "draft": base["draft"], "density": density,
-                                         "free_trim": free_trim}, {"integration": "trapezoid over stations, exact polygons"}),
-               "gm": base["gm"], "problems": "; ".join(problems) or "none"},
+                                         "free_trim": free_trim, "wave": wave},
+                            {"integration": "trapezoid over stations, exact polygons"}),
+               "gm": base["gm"] if wave is None else gm_on_wave(offsets, kg, wave, base["draft"], density),
+               "problems": "; ".join(problems) or "none"},
     )
     ds.attrs["angle_of_vanishing_stability"] = vanishing_angle(heels, gz)
     ds.attrs["max_gz"] = float(np.nanmax(gz)) if np.isfinite(gz).any() else math.nan
@@ -133,3 +158,38 @@ def vanishing_angle(heel_deg: np.ndarray, gz: np.ndarray) -> float:
         if g[i] > 0 >= g[i + 1]:
             return float(h[i] + (h[i + 1] - h[i]) * g[i] / (g[i] - g[i + 1]))
     return math.nan
+
+
+def gm_on_wave(offsets: HullOffsets, kg: float, wave: WaveProfile, draft: float | None = None,
+               density: float = SEA_WATER, displacement: float | None = None, small_heel_deg: float = 0.25) -> float:
+    """GM [m] of the ship balanced in heave and pitch on ``wave``, from GZ / sin(heel) at two small heels
+    delta and 2 delta, Richardson-extrapolated to zero heel (GZ is odd in heel for a symmetric hull,
+    so GZ / sin = GM + c heel^2 + ...; the extrapolation removes the heel^2 term)."""
+    base = hydrostatics(offsets, kg, draft, displacement, density)
+    geom = HullGeometry(offsets)
+    g = np.array([base["lcb"], 0.0, kg])
+
+    def ratio(heel):
+        d, trim = _balance(geom, base["volume"], heel, base["lcb"], kg, True, [base["draft"], 0.0], wave)
+        imm = geom.immersion(_levels(geom, d, wave), heel, trim, base["lcb"])
+        return (g - imm.centre) @ transverse_direction(heel) / math.sin(heel)
+
+    delta = math.radians(small_heel_deg)
+    return float((4.0 * ratio(delta) - ratio(2.0 * delta)) / 3.0)
+
+
+def gm_along_wave(offsets: HullOffsets, kg: float, wave_length: float, wave_height: float, positions: int = 24,
+                  draft: float | None = None, displacement: float | None = None, density: float = SEA_WATER) -> xr.Dataset:
+    """GM as a wave crest passes the ship: crest from the aft perpendicular over one wave length."""
+    crests = np.linspace(0.0, wave_length, positions, endpoint=False)
+    gm = np.array([gm_on_wave(offsets, kg, WaveProfile(wave_length, wave_height, c), draft, density, displacement)
+                   for c in crests])
+    calm = hydrostatics(offsets, kg, draft, displacement, density)["gm"]
+    return xr.Dataset(
+        {"gm": ("crest_x", gm, {"long_name": "GM balanced in heave and pitch on the wave", "units": "m"})},
+        coords={"crest_x": coordinate(crests, "crest_x", "wave crest position from the aft perpendicular", "m")},
+        attrs={**provenance("gm_along_wave", {"hull": offsets.name, "kg": kg, "wave_length": wave_length,
+                                              "wave_height": wave_height}, {"pressure": "hydrostatic (Froude-Krylov), no Smith correction"}),
+               "gm_calm": calm, "gm_max": float(gm.max()), "gm_min": float(gm.min()),
+               "delta_gm": float((gm.max() - gm.min()) / 2), "gm_mean": float(gm.mean())},
+    )
