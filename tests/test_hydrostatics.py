@@ -153,3 +153,38 @@ def test_gm_along_wave_is_symmetric_for_a_symmetric_hull(capsys, tmp_path):
     assert data["gm_calm"] == pytest.approx(0.75) and png.stat().st_size > 0
     assert main(["hull", "gz", "--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-length", "20", "--json"]) == 2
     assert "both --wave-length and --wave-height" in capsys.readouterr().err
+
+
+def test_compiled_clipping_matches_python_reference():
+    from shiproll.descriptions.hull import trawler_like_hull
+
+    hull = trawler_like_hull(stations=21)
+    fast, ref = HullGeometry(hull), HullGeometry(hull, compiled=False)
+    for heel, trim, level in ((0.0, 0.0, 2.0), (0.7, 0.03, 2.2), (1.3, -0.05, 1.5)):
+        a, b = fast.immersion(level, heel, trim, 10.0), ref.immersion(level, heel, trim, 10.0)
+        assert a.volume == pytest.approx(b.volume, rel=1e-12)
+        assert np.allclose(a.centre, b.centre, atol=1e-12)
+
+
+def test_trawler_like_hull_default_ship_sizing():
+    """GM = 0.37 m at 170 t; with trawler.toml's inertia omega_4 = 0.86 rad/s (PHYSICS.md 8)."""
+    from shiproll.descriptions.files import load_study, read_toml
+    from shiproll.descriptions.hull import hull_loading_from_mapping
+    from shiproll.descriptions.presets import hull_preset, preset_path
+    from shiproll.studies.hull import WaveProfile, gm_along_wave
+
+    path = preset_path("trawler-hull")
+    loading = hull_loading_from_mapping(read_toml(path)["hull"], str(path), path.parent, hull_preset)
+    h = hydrostatics(loading.offsets, loading.kg, displacement=loading.displacement)
+    assert h["gm"] == pytest.approx(0.37, abs=5e-4)
+    roll = load_study(preset_path("trawler")).ship
+    assert roll.displacement == loading.displacement and roll.gm == pytest.approx(h["gm"], abs=5e-4)
+    assert roll.natural_frequency == pytest.approx(0.86, abs=0.002)
+    assert "not the seed-000 TS" in loading.offsets.name
+    calm = gz_curve(loading.offsets, loading.kg, np.arange(0, 81, 5.0), displacement=loading.displacement)
+    crest = gz_curve(loading.offsets, loading.kg, np.arange(0, 81, 5.0), displacement=loading.displacement,
+                     wave=WaveProfile(loading.offsets.length, 1.2, loading.offsets.length / 2))
+    assert crest.attrs["max_gz"] < calm.attrs["max_gz"]  # crest amidships: the ends lift out, stability lost
+    assert 60 < calm.attrs["angle_of_vanishing_stability"] < 90
+    passage = gm_along_wave(loading.offsets, loading.kg, loading.offsets.length, 1.2, 8, displacement=loading.displacement)
+    assert 0.1 < passage.attrs["delta_gm"] / 0.37 < 0.4  # in the range where parametric roll matters

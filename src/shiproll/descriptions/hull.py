@@ -121,3 +121,85 @@ def wigley_hull(length: float, breadth: float, draft: float, depth: float | None
         y[-1] = y[-2]
         sections.append((z, y))
     return HullOffsets(x, tuple(sections), name=f"Wigley {length:g} x {breadth:g} x {draft:g} m", source="analytic Wigley")
+
+
+def trawler_like_hull(stations: int = 41, points: int = 31) -> HullOffsets:
+    """shiproll's representative transom-stern trawler-like hull with flare above the waterline.
+
+    REPRESENTATIVE ONLY: not the vessel TS of seed 000, whose offsets are not public
+    (../shared/spec/PHYSICS.md section 8). Fully specified here (lengths in m, xi = x / L):
+
+    - L = 21.0 (aft perpendicular at the transom, x = 0, to the stem), B = 6.2, depth D = 4.2,
+      reference waterline T0 = 2.1 for the section shapes (at 170 t the draft is 2.09);
+    - keel: straight (z = 0) forward of xi = 0.3, rising linearly aft to z = 1.5 at the transom;
+    - waterline breadth factor f: 0.80 at the transom, rising as a sine to 1 at xi = 0.35, 1 to
+      xi = 0.55, then cos(pi/2 (xi - 0.55)/0.45)^0.8 to 0 at the stem;
+    - section below T0: y = (B/2) f [b0 + (1 - b0) (1 - u^p)^(1/p)], u = (T0 - z)/(T0 - z_keel), with
+      the flat of bottom b0 = 0.6 (1 - xi/0.3) aft of xi = 0.3 (the transom's flat bottom), and
+      p = 2.5 aft of xi = 0.6 falling linearly to 1.3 at the stem (V-shaped bow sections);
+    - above T0: flare, y = y(T0) + (z - T0) tan(beta), beta = 2 deg + 38 deg max(0, (xi - 0.45)/0.55)^2
+      + 15 deg max(0, 1 - xi/0.25): nearly wall-sided amidships, strong bow flare, flared stern.
+
+    Loaded to 170 t with KG = 2.6106 m (GM = 0.370 m; ``data/trawler_hull.toml``) it has its
+    maximum GZ 0.37 m at 45 deg and vanishing stability at 80 deg; on a wave as long as the ship
+    and 1.2 m high, GM varies by dGM = 0.073 m (dGM/GM = 0.20).
+    """
+    length, breadth, depth, t0 = 21.0, 6.2, 4.2, 2.1
+    x = np.linspace(0.0, length, stations)
+    x[-1] = length * (1 - 1e-3)  # the stem station keeps a sliver of breadth above the waterline
+    sections = []
+    for xs in x:
+        xi = xs / length
+        z_keel = 1.5 * max(0.0, 1.0 - xi / 0.3)
+        if xi < 0.35:
+            f = 0.80 + 0.20 * np.sin(0.5 * np.pi * xi / 0.35)
+        elif xi <= 0.55:
+            f = 1.0
+        else:
+            f = np.cos(0.5 * np.pi * (xi - 0.55) / 0.45) ** 0.8
+        b0 = 0.6 * max(0.0, 1.0 - xi / 0.3)
+        p = 2.5 if xi <= 0.6 else 2.5 - 1.2 * (xi - 0.6) / 0.4
+        beta = np.radians(2.0 + 38.0 * max(0.0, (xi - 0.45) / 0.55) ** 2 + 15.0 * max(0.0, 1.0 - xi / 0.25))
+        z_low = np.linspace(z_keel, t0, points)
+        u = (t0 - z_low) / (t0 - z_keel)
+        y_low = 0.5 * breadth * f * (b0 + (1 - b0) * np.clip(1 - u**p, 0, 1) ** (1 / p))
+        z_high = np.linspace(t0, depth, 8)[1:]
+        y_high = y_low[-1] + (z_high - t0) * np.tan(beta)
+        sections.append((np.concatenate([z_low, z_high]), np.concatenate([y_low, y_high])))
+    return HullOffsets(x, tuple(sections), name="trawler-like hull (representative, not the seed-000 TS)",
+                       source="shiproll.descriptions.hull.trawler_like_hull")
+
+
+HULL_KEYS = {"offsets", "preset", "draft", "displacement", "kg", "trim_deg", "density", "name"}
+
+
+@dataclass(frozen=True)
+class HullLoading:
+    """A hull with its loading: exactly one of draft [m] / displacement [kg]; KG [m]; water density."""
+
+    offsets: HullOffsets
+    kg: float
+    draft: float | None = None
+    displacement: float | None = None
+    density: float = 1025.0
+
+
+def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loader) -> HullLoading:
+    """A [hull] table: ``offsets`` (CSV path) or ``preset``; ``draft`` or ``displacement``; ``kg``."""
+    from shiproll.descriptions._checks import exactly_one, no_unknown_keys, number
+
+    no_unknown_keys(m, HULL_KEYS, source)
+    which = exactly_one(m, ("offsets", "preset"), source)
+    if not isinstance(m[which], str):
+        raise ShiprollInputError(f"{source}: {which}: expected text, received {m[which]!r}")
+    offsets = read_offsets(base_dir / m["offsets"]) if which == "offsets" else preset_loader(m["preset"])
+    if "trim_deg" in m and number(m["trim_deg"], "trim_deg", source) != 0.0:
+        raise ShiprollInputError(f"{source}: trim_deg: a given static trim is not supported yet; use 0 or balance trim "
+                                 "with --free-trim")
+    load = exactly_one(m, ("draft", "displacement"), source)
+    if "kg" not in m:
+        raise ShiprollInputError(f"{source}: missing key 'kg'")
+    return HullLoading(offsets, number(m["kg"], "kg", source),
+                       draft=number(m["draft"], "draft", source, gt=0) if load == "draft" else None,
+                       displacement=number(m["displacement"], "displacement", source, gt=0) if load == "displacement" else None,
+                       density=number(m.get("density", 1025.0), "density", source, gt=0))

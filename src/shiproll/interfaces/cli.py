@@ -570,20 +570,43 @@ def hull():
 
 
 def _hull_input(file, preset):
-    from shiproll.descriptions.hull import read_offsets
+    """Offsets from a CSV or a [hull] TOML file (whose loading then fills the missing flags), or a preset."""
+    from shiproll.descriptions.hull import hull_loading_from_mapping, read_offsets
     from shiproll.descriptions.presets import hull_preset
 
     if (file is None) == (preset is None):
         raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
-    return hull_preset(preset) if preset else read_offsets(file)
+    if preset:
+        return hull_preset(preset), None
+    if Path(file).suffix.lower() == ".toml":
+        from shiproll.descriptions.files import read_toml
+
+        data = read_toml(file)
+        if "hull" not in data:
+            raise ShiprollInputError(f"{file}: missing section [hull]")
+        loading = hull_loading_from_mapping(data["hull"], f"{file} [hull]", Path(file).parent, hull_preset)
+        return loading.offsets, loading
+    return read_offsets(file), None
+
+
+def _loaded_hull(file, preset, draft, displacement, kg):
+    """Offsets and loading: flags first, then the file's [hull] loading."""
+    offsets, loading = _hull_input(file, preset)
+    if loading is not None and draft is None and displacement is None:
+        draft, displacement = loading.draft, loading.displacement
+    if kg is None:
+        if loading is None:
+            raise ShiprollInputError("--kg: the height of G above the baseline [m] is needed")
+        kg = loading.kg
+    return offsets, draft, displacement, _finite(kg, "--kg")
 
 
 hull_options = [
     click.argument("file", required=False, type=click.Path(path_type=Path)),
-    click.option("--preset", help="A bundled hull: box, wigley."),
+    click.option("--preset", help="A bundled hull: box, wigley, trawler (its loading: the trawler-hull file)."),
     click.option("--draft", type=FLOAT, help="Draft [m] (or give --displacement)."),
     click.option("--displacement", type=FLOAT, help="Mass displacement [kg] (or give --draft)."),
-    click.option("--kg", type=FLOAT, required=True, help="Height of G above the baseline [m]."),
+    click.option("--kg", type=FLOAT, help="Height of G above the baseline [m] (default: the [hull] file's)."),
     click.option("--density", type=FLOAT, default=1025.0, show_default=True, help="Water density [kg/m^3]."),
 ]
 
@@ -605,8 +628,7 @@ def hull_info(file, preset, draft, displacement, kg, density, as_json):
     """
     from shiproll.studies.hull import hydrostatics
 
-    offsets = _hull_input(file, preset)
-    _finite(kg, "--kg")
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
     _positive(density, "--density")
     _emit(hydrostatics(offsets, kg, draft, displacement, density), as_json)
 
@@ -633,10 +655,10 @@ def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, w
         raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
     if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
-    offsets = _hull_input(file, preset)
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
     out = check_out_path(out) if out else None
     wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
-    ds = gz_curve(offsets, _finite(kg, "--kg"), np.arange(start, stop + 0.5 * step, step), draft, displacement,
+    ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement,
                   _positive(density, "--density"), free_trim, wave)
     if out:
         write_result(ds, out, "gz_curve")
@@ -668,11 +690,11 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wa
     """GM along a wave passage (heave and pitch balanced at each crest position): dGM for the Mathieu studies."""
     from shiproll.studies.hull import gm_along_wave
 
-    offsets = _hull_input(file, preset)
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
     out = check_out_path(out) if out else None
     if positions < 2:
         raise ShiprollInputError(f"--positions: expected at least 2, received {positions}")
-    ds = gm_along_wave(offsets, _finite(kg, "--kg"), _positive(wave_length, "--wave-length"),
+    ds = gm_along_wave(offsets, kg, _positive(wave_length, "--wave-length"),
                        _nonnegative(wave_height, "--wave-height"), positions, draft, displacement, _positive(density, "--density"))
     if out:
         write_result(ds, out, "gm_along_wave")

@@ -91,6 +91,30 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     keep(figures.tank_tuning(tuning, out / "tank_tuning.png"), "roll reduction against tuning and fluid mass")
     keep(write_netcdf(tuning, out / "tank_tuning.nc"), "the tuning study as NetCDF")
 
+    # hull part (issue 4, so far): the trawler-like hull's hydrostatics, GZ calm/crest/trough, GM along a wave
+    from shiproll.descriptions.hull import hull_loading_from_mapping
+    from shiproll.descriptions.presets import hull_preset
+    from shiproll.studies.hull import WaveProfile, gm_along_wave, gz_curve, hydrostatics
+
+    hull_file = preset_path("trawler-hull")
+    from shiproll.descriptions.files import read_toml
+
+    loading = hull_loading_from_mapping(read_toml(hull_file)["hull"], f"{hull_file} [hull]", hull_file.parent, hull_preset)
+    hull_statics = hydrostatics(loading.offsets, loading.kg, displacement=loading.displacement)
+    length = loading.offsets.length
+    heels = np.arange(0.0, 81.0, 2.0 if quick else 1.0)
+    curves = [gz_curve(loading.offsets, loading.kg, heels, displacement=loading.displacement)]
+    for crest in (length / 2, 0.0):  # crest amidships, then trough amidships
+        curves.append(gz_curve(loading.offsets, loading.kg, heels, displacement=loading.displacement,
+                               wave=WaveProfile(length, 1.2, crest)))
+    keep(figures.gz_calm_crest_trough(curves, ["calm water", "crest amidships", "trough amidships"],
+                                      out / "hull_gz_calm_crest_trough.png",
+                                      "Trawler-like hull (representative): GZ on a wave as long as the ship, 1.2 m high"),
+         "GZ in calm water, on the crest and in the trough")
+    passage = gm_along_wave(loading.offsets, loading.kg, length, 1.2, 12 if quick else 24, displacement=loading.displacement)
+    keep(figures.gm_along_wave(passage, out / "hull_gm_along_wave.png"), "GM along a wave passage")
+    keep(write_netcdf(passage, out / "hull_gm_along_wave.nc"), "GM along the wave as NetCDF")
+
     summary = {
         "ship": ship.name,
         "natural_frequency": w4,
@@ -108,6 +132,9 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
                                   validation["rms_rao_error"].values.tolist())),
         "identical_tables": validation.attrs["identical_tables"]}
     summary["tank_peak_roll_reduction"] = rao.attrs["peak_roll_reduction"]
+    summary["hull"] = {k: hull_statics[k] for k in ("volume", "draft", "kb", "bm", "gm", "waterplane_area")}
+    summary["hull"]["delta_gm_wave_1_2m"] = passage.attrs["delta_gm"]
+    summary["hull"]["angle_of_vanishing_stability"] = curves[0].attrs["angle_of_vanishing_stability"]
     path = out / "summary.json"
     path.write_text(to_json(summary) + "\n")
     keep(path, "numbers behind the figures (JSON)")

@@ -63,12 +63,33 @@ class Immersion:
 
 
 class HullGeometry:
-    """Section polygons of a hull, ready for clipping by inclined water planes."""
+    """Section polygons of a hull, ready for clipping by inclined water planes.
 
-    def __init__(self, offsets: HullOffsets):
+    ``compiled=True`` clips all sections in the numba kernel (``shiproll.models._hull_kernel``);
+    ``False`` uses the pure-Python reference below (the tests compare the two).
+    """
+
+    def __init__(self, offsets: HullOffsets, compiled: bool = True):
         self.offsets = offsets
         self.x = offsets.stations
         self.polygons = [section_polygon(z, y) for z, y in offsets.sections]
+        self.compiled = compiled
+        counts = np.array([len(p) for p in self.polygons], dtype=np.int64)
+        self._starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        self._counts = counts
+        flat = np.vstack(self.polygons)
+        self._py = np.ascontiguousarray(flat[:, 0])
+        self._pz = np.ascontiguousarray(flat[:, 1])
+
+    def _sections(self, levels, heel):
+        if self.compiled:
+            from shiproll.models._hull_kernel import clipped_sections
+
+            return clipped_sections(self._py, self._pz, self._starts, self._counts, np.ascontiguousarray(levels, float),
+                                    np.sin(heel), np.cos(heel))
+        normal = np.array([np.sin(heel), np.cos(heel)])
+        out = np.array([polygon_area_centroid(clip_below(poly, normal, d)) for poly, d in zip(self.polygons, levels)])
+        return out[:, 0], out[:, 1], out[:, 2]
 
     def immersion(self, level, heel: float = 0.0, trim: float = 0.0, x_ref: float = 0.0) -> Immersion:
         """Volume and centre below the water surface.
@@ -79,14 +100,7 @@ class HullGeometry:
         + (x - x_ref) tan(theta) (trim theta bow down positive, small-angle consistent).
         """
         levels = np.broadcast_to(np.asarray(level, dtype=float), self.x.shape)
-        normal = np.array([np.sin(heel), np.cos(heel)])
-        area = np.empty(self.x.size)
-        cy = np.empty(self.x.size)
-        cz = np.empty(self.x.size)
-        for i, (xs, poly) in enumerate(zip(self.x, self.polygons)):
-            d = levels[i] / np.cos(trim) + (xs - x_ref) * np.tan(trim)
-            a, y, z = polygon_area_centroid(clip_below(poly, normal, d))
-            area[i], cy[i], cz[i] = a, y, z
+        area, cy, cz = self._sections(levels / np.cos(trim) + (self.x - x_ref) * np.tan(trim), heel)
         volume = float(np.trapezoid(area, self.x))
         if volume <= 0:
             return Immersion(0.0, np.zeros(3))
