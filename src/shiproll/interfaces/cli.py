@@ -702,6 +702,46 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wa
           {"crest_x": ds["crest_x"].values.tolist(), "gm": ds["gm"].values.tolist(), "out": str(out) if out else None}, as_json)
 
 
+@hull.command("coefficients")
+@_with_hull_options
+@click.option("--wave-length", type=FLOAT, help="Wave length [m] for the wave-passage terms.")
+@click.option("--wave-amplitude", type=FLOAT, default=0.0, show_default=True, help="Wave amplitude A_w [m].")
+@click.option("--heave-range", type=FLOAT, default=0.3, show_default=True, help="|z| range of the fit [m].")
+@click.option("--roll-range-deg", type=FLOAT, default=30.0, show_default=True, help="|phi| range of the fit [deg].")
+@click.option("--pitch-range-deg", type=FLOAT, default=2.0, show_default=True, help="|theta| range of the fit [deg].")
+@json_option
+@click.option("--out", type=click.Path(path_type=Path), help="Write the coefficients as TOML (.toml) or NetCDF (.nc).")
+def hull_coefficients(file, preset, draft, displacement, kg, density, wave_length, wave_amplitude, heave_range,
+                      roll_range_deg, pitch_range_deg, as_json, out):
+    """Third-order heave/roll/pitch restoring coefficients and wave-passage terms, fitted to the exact
+    hydrostatic restoring of the hull (PHYSICS.md section 7), with the fit error and its growth with roll range."""
+    from shiproll.models.restoring import HydrostaticRestoring
+    from shiproll.studies.coefficients import coefficients_toml, fit_restoring, floating_hull, validity_table
+
+    if out is not None and Path(out).suffix.lower() not in (".toml", ".nc"):
+        raise ShiprollInputError(f"--out: expected a .toml or .nc file, received {str(out)!r}")
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+    if (wave_amplitude > 0) != (wave_length is not None):
+        raise ShiprollInputError("give --wave-length with a --wave-amplitude > 0, or neither")
+    restoring = HydrostaticRestoring(floating_hull(offsets, kg, draft, displacement, _positive(density, "--density")))
+    ranges = (_positive(heave_range, "--heave-range"), math.radians(_positive(roll_range_deg, "--roll-range-deg")),
+              math.radians(_positive(pitch_range_deg, "--pitch-range-deg")))
+    ds = fit_restoring(restoring, *ranges, wave_length=wave_length, amplitude=_nonnegative(wave_amplitude, "--wave-amplitude"))
+    table = validity_table(restoring, ranges[0], ranges[2])
+    if out is not None:
+        if Path(out).suffix.lower() == ".toml":
+            Path(out).write_text(coefficients_toml(ds))
+        else:
+            from shiproll.interfaces.output import write_netcdf
+
+            write_netcdf(ds, out)
+    summary = {k: float(v) for k, v in ds.data_vars.items()}
+    summary["validity_by_roll_range_deg"] = {f"{r:g}": {f: float(table[f"max_error_{f}"].sel(roll_range=r)) for f in ("Z", "K", "M")}
+                                             for r in table["roll_range"].values}
+    summary["out"] = str(out) if out else None
+    _emit(summary, as_json)
+
+
 def _progress_factory():
     """A context-manager factory giving a progress(done, total) callback drawn on stderr."""
 
