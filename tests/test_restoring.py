@@ -93,9 +93,10 @@ def test_cli_coefficients(capsys, tmp_path):
 
     from shiproll.interfaces.cli import main
 
-    out = tmp_path / "c.toml"
+    out, png = tmp_path / "c.toml", tmp_path / "c.png"
     assert main(["hull", "coefficients", "--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-length", "20",
-                 "--wave-amplitude", "0.5", "--json", "--out", str(out)]) == 0
+                 "--wave-amplitude", "0.5", "--json", "--out", str(out), "--plot", str(png)]) == 0
+    assert png.stat().st_size > 0
     data = json.loads(capsys.readouterr().out)
     assert data["K_phi"] < 0 and out.read_text().startswith("# Third-order")
     assert main(["hull", "coefficients", "--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-amplitude", "0.5"]) == 2

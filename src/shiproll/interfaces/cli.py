@@ -711,15 +711,24 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wa
 @click.option("--pitch-range-deg", type=FLOAT, default=2.0, show_default=True, help="|theta| range of the fit [deg].")
 @json_option
 @click.option("--out", type=click.Path(path_type=Path), help="Write the coefficients as TOML (.toml) or NetCDF (.nc).")
+@click.option("--plot", type=click.Path(path_type=Path), help="PNG of the exact restoring against the cubic model.")
 def hull_coefficients(file, preset, draft, displacement, kg, density, wave_length, wave_amplitude, heave_range,
-                      roll_range_deg, pitch_range_deg, as_json, out):
+                      roll_range_deg, pitch_range_deg, as_json, out, plot):
     """Third-order heave/roll/pitch restoring coefficients and wave-passage terms, fitted to the exact
     hydrostatic restoring of the hull (PHYSICS.md section 7), with the fit error and its growth with roll range."""
     from shiproll.models.restoring import HydrostaticRestoring
-    from shiproll.studies.coefficients import coefficients_toml, fit_restoring, floating_hull, validity_table
+    from shiproll.studies.coefficients import (
+        coefficients_toml,
+        fit_restoring,
+        floating_hull,
+        model_against_exact,
+        validity_table,
+    )
 
     if out is not None and Path(out).suffix.lower() not in (".toml", ".nc"):
         raise ShiprollInputError(f"--out: expected a .toml or .nc file, received {str(out)!r}")
+    if plot is not None and Path(plot).suffix.lower() != ".png":
+        raise ShiprollInputError(f"--plot: expected a .png file, received {str(plot)!r}")
     offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
     if (wave_amplitude > 0) != (wave_length is not None):
         raise ShiprollInputError("give --wave-length with a --wave-amplitude > 0, or neither")
@@ -728,6 +737,10 @@ def hull_coefficients(file, preset, draft, displacement, kg, density, wave_lengt
               math.radians(_positive(pitch_range_deg, "--pitch-range-deg")))
     ds = fit_restoring(restoring, *ranges, wave_length=wave_length, amplitude=_nonnegative(wave_amplitude, "--wave-amplitude"))
     table = validity_table(restoring, ranges[0], ranges[2])
+    if plot is not None:
+        from shiproll.interfaces import figures
+
+        figures.restoring_fit(model_against_exact(restoring, ds, *ranges), plot)
     if out is not None:
         if Path(out).suffix.lower() == ".toml":
             Path(out).write_text(coefficients_toml(ds))

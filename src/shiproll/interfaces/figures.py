@@ -221,3 +221,19 @@ def gz_calm_crest_trough(curves, labels, path, title):
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return _save(fig, path)
+
+
+def restoring_fit(ds, path):
+    """Exact hydrostatic restoring against the fitted third-order model along each axis."""
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+    for ax, (axis, force, scale, unit) in zip(axes, (("z", "Z", 1.0, "m"), ("phi", "K", 180 / np.pi, "deg"),
+                                                     ("theta", "M", 180 / np.pi, "deg"))):
+        x = ds[f"{axis}_axis"].values * scale
+        ax.plot(x, ds[f"{force}_exact_along_{axis}"] / 1e3, "k-", label="exact (wetted hull)")
+        ax.plot(x, ds[f"{force}_cubic_along_{axis}"] / 1e3, "r--", label="third-order model")
+        ax.set_xlabel(f"{axis} [{unit}]")
+        ax.set_ylabel(f"{force} [{'kN' if force == 'Z' else 'kN m'}]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Calm-water restoring: exact against the fitted cubic model", fontsize=10)
+    return _save(fig, path)

@@ -174,3 +174,24 @@ def coefficients_toml(ds: xr.Dataset) -> str:
         lines += [f"{k} = {v:.10g}" for k, v in items]
         lines.append("")
     return "\n".join(lines)
+
+
+def model_against_exact(restoring: HydrostaticRestoring, ds: xr.Dataset, heave_range: float, roll_range: float,
+                        pitch_range: float, points: int = 41) -> xr.Dataset:
+    """Exact restoring and the fitted cubic model along each axis (calm water), for the error figure."""
+    from shiproll.studies.provenance import coordinate
+
+    out = {}
+    for axis, span, force, names in (("z", heave_range, "Z", EVEN_TERMS), ("phi", roll_range, "K", ODD_TERMS),
+                                     ("theta", pitch_range, "M", EVEN_TERMS)):
+        values = np.linspace(-span, span, points)
+        states = np.zeros((points, 3))
+        states[:, ("z", "phi", "theta").index(axis)] = values
+        exact = restoring.forces_many(states)[:, FORCES.index(force)]
+        model = _design(names, states) @ np.array([float(ds[f"{force}_{n}"]) for n in names])
+        dim = f"{axis}_axis"
+        out[f"{force}_exact_along_{axis}"] = (dim, exact, {"units": "N" if force == "Z" else "N m"})
+        out[f"{force}_cubic_along_{axis}"] = (dim, model, {"units": "N" if force == "Z" else "N m"})
+        out[dim] = coordinate(values, dim, axis, "m" if axis == "z" else "rad")
+    coords = {k: v for k, v in out.items() if k.endswith("_axis")}
+    return xr.Dataset({k: v for k, v in out.items() if not k.endswith("_axis")}, coords=coords)
