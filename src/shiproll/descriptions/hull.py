@@ -203,3 +203,66 @@ def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loade
                        draft=number(m["draft"], "draft", source, gt=0) if load == "draft" else None,
                        displacement=number(m["displacement"], "displacement", source, gt=0) if load == "displacement" else None,
                        density=number(m.get("density", 1025.0), "density", source, gt=0))
+
+
+def mesh_from_offsets(offsets: HullOffsets, girth_points: int = 48):
+    """A closed triangulated surface of the hull (vertices (n, 3), faces (m, 3)), pure numpy.
+
+    Each half-section (keel on the centreline, up the side to the deck edge) keeps all its offset
+    points and is filled up to ``girth_points`` by halving its longest gaps, then mirrored; neighbouring sections are joined
+    by ruled strips; the end sections are closed by horizontal strips and the deck by strips
+    between the deck edges. Faces are oriented outwards.
+    """
+    rings = []
+    for x, (z, y) in zip(offsets.stations, offsets.sections):
+        path = np.column_stack([np.concatenate([[0.0], y]), np.concatenate([[z[0]], z])])
+        seg = np.hypot(*np.diff(path, axis=0).T)
+        keep = np.concatenate([[True], seg > 1e-12])  # drop repeated points (a keel already on the centreline)
+        path = path[keep]
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+        if s.size > girth_points:
+            raise ShiprollInputError(f"{offsets.name}: a section has {s.size} points; use girth_points >= {s.size}")
+        t = list(s)
+        while len(t) < girth_points:  # keep every offset point (chines, corners); split the longest gaps
+            k = int(np.argmax(np.diff(t)))
+            t.insert(k + 1, 0.5 * (t[k] + t[k + 1]))
+        t = np.array(t)
+        yy, zz = np.interp(t, s, path[:, 0]), np.interp(t, s, path[:, 1])
+        rings.append((x, yy, zz))
+    g = girth_points
+    verts = []
+    for x, yy, zz in rings:  # port then starboard points of each station
+        verts += [(x, yy[j], zz[j]) for j in range(g)]
+        verts += [(x, -yy[j], zz[j]) for j in range(g)]
+    verts = np.array(verts)
+    per = 2 * g
+    faces = []
+
+    def port(i, j):
+        return i * per + j
+
+    def stbd(i, j):  # a point on the centreline is one vertex for both sides
+        return port(i, j) if rings[i][1][j] == 0.0 else i * per + g + j
+
+    n = len(rings)
+    for i in range(n - 1):
+        for j in range(g - 1):
+            a, b, c, d = port(i, j), port(i, j + 1), port(i + 1, j + 1), port(i + 1, j)
+            faces += [(a, d, c), (a, c, b)]  # port side, normal to +y
+            a, b, c, d = stbd(i, j), stbd(i, j + 1), stbd(i + 1, j + 1), stbd(i + 1, j)
+            faces += [(a, b, c), (a, c, d)]  # starboard side, normal to -y
+        a, b, c, d = port(i, g - 1), stbd(i, g - 1), stbd(i + 1, g - 1), port(i + 1, g - 1)
+        faces += [(a, d, c), (a, c, b)]  # deck, normal up
+        # the keel line: port(i, 0) and stbd(i, 0) coincide on the centreline
+    for i, sign in ((0, -1), (n - 1, 1)):  # end caps, normal -x aft, +x forward
+        for j in range(g - 1):
+            a, b, c, d = port(i, j), port(i, j + 1), stbd(i, j + 1), stbd(i, j)
+            faces += [(a, b, c), (a, c, d)] if sign < 0 else [(a, c, b), (a, d, c)]
+    faces = [f for f in faces if len(set(f)) == 3]  # drop collapsed triangles
+    # where both sides meet on the centreline plane (a pointed end) the port and starboard strips
+    # produce the same triangle twice, oppositely oriented: a zero-volume fin; drop both copies
+    count: dict = {}
+    for f in faces:
+        count[frozenset(f)] = count.get(frozenset(f), 0) + 1
+    faces = np.array([f for f in faces if count[frozenset(f)] == 1], dtype=np.int64)
+    return verts, faces

@@ -578,6 +578,10 @@ def _hull_input(file, preset):
         raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
     if preset:
         return hull_preset(preset), None
+    if Path(file).suffix.lower() in (".stl", ".obj", ".ply", ".off"):
+        from shiproll.models.mesh_hydrostatics import MeshGeometry
+
+        return MeshGeometry.from_file(file), None
     if Path(file).suffix.lower() == ".toml":
         from shiproll.descriptions.files import read_toml
 
@@ -624,7 +628,8 @@ def hull_info(file, preset, draft, displacement, kg, density, as_json):
     """Calm-water hydrostatics: volume, KB, BM, GM, waterplane area and centres.
 
     FILE is an offsets CSV with a header x,z,y (station from the aft perpendicular, height above
-    the baseline, half-breadth; each section bottom to top).
+    the baseline, half-breadth; each section bottom to top), a [hull] TOML file, or a closed
+    triangulated mesh (.stl, .obj, .ply; needs the 'mesh' extra) in the same axes.
     """
     from shiproll.studies.hull import hydrostatics
 
@@ -675,6 +680,8 @@ def _wave_profile(offsets, wave_length, wave_height, crest_x):
         return None
     if wave_length is None or wave_height is None:
         raise ShiprollInputError("give both --wave-length and --wave-height, or neither")
+    if not hasattr(offsets, "stations"):
+        raise ShiprollInputError("waves need the offsets path (the mesh path is calm water only)")
     crest = offsets.stations[0] + offsets.length / 2 if crest_x is None else _finite(crest_x, "--crest-x")
     return WaveProfile(_positive(wave_length, "--wave-length"), _nonnegative(wave_height, "--wave-height"), crest)
 
@@ -700,6 +707,26 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wa
         write_result(ds, out, "gm_along_wave")
     _emit({k: ds.attrs[k] for k in ("gm_calm", "gm_mean", "gm_max", "gm_min", "delta_gm")} |
           {"crest_x": ds["crest_x"].values.tolist(), "gm": ds["gm"].values.tolist(), "out": str(out) if out else None}, as_json)
+
+
+@hull.command("mesh")
+@click.argument("file", required=False, type=click.Path(path_type=Path))
+@click.option("--preset", help="A bundled hull: box, wigley, trawler.")
+@click.option("--girth-points", type=int, default=48, show_default=True, help="Points per half-section.")
+@click.option("--out", type=click.Path(path_type=Path), required=True, help="The mesh file to write (.stl).")
+def hull_mesh(file, preset, girth_points, out):
+    """Write the closed triangulated surface of an offsets hull (STL), e.g. for the mesh path or BEM."""
+    from shiproll.descriptions.hull import mesh_from_offsets
+    from shiproll.models.mesh_hydrostatics import MeshGeometry
+
+    if Path(out).suffix.lower() != ".stl":
+        raise ShiprollInputError(f"--out: expected a .stl file, received {str(out)!r}")
+    offsets, _ = _hull_input(file, preset)
+    if not hasattr(offsets, "sections"):
+        raise ShiprollInputError("hull mesh needs offsets (CSV, [hull] TOML or preset), not a mesh")
+    geom = MeshGeometry(*mesh_from_offsets(offsets, girth_points), name=offsets.name)
+    geom.mesh.export(out)
+    click.echo(f"wrote {out}: {len(geom.mesh.faces)} triangles, volume {geom.mesh.volume:.4g} m^3")
 
 
 @hull.command("coefficients")

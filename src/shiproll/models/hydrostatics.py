@@ -80,6 +80,10 @@ class HullGeometry:
         flat = np.vstack(self.polygons)
         self._py = np.ascontiguousarray(flat[:, 0])
         self._pz = np.ascontiguousarray(flat[:, 1])
+        self.name = offsets.source or offsets.name
+        self.depth = offsets.depth
+        self.bottom = float(min(z[0] for z, _ in offsets.sections))
+        self.length = offsets.length
 
     def _sections(self, levels, heel):
         if self.compiled:

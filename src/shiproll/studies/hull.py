@@ -16,9 +16,13 @@ from shiproll.studies.provenance import coordinate, provenance
 SEA_WATER = 1025.0  # [kg/m^3]
 
 
-def _draft_for_volume(geom: HullGeometry, volume: float, source: str) -> float:
-    top = geom.offsets.depth
-    bottom = float(min(z[0] for z, _ in geom.offsets.sections))
+def geometry(hull):
+    """A hull geometry (``HullGeometry`` or ``MeshGeometry``) from offsets or a geometry."""
+    return hull if hasattr(hull, "immersion") else HullGeometry(hull)
+
+
+def _draft_for_volume(geom, volume: float, source: str) -> float:
+    top, bottom = geom.depth, geom.bottom
     full = geom.immersion(top).volume
     if not 0 < volume < full:
         raise ShiprollInputError(
@@ -33,16 +37,16 @@ def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, di
     Returns volume [m^3], displacement [kg], draft, kb, bm, gm, bm_l, gm_l [m], lcb and lcf [m from
     the aft perpendicular], waterplane_area [m^2], waterplane inertias i_t, i_l [m^4].
     """
-    source = offsets.source or offsets.name
+    geom = geometry(offsets)
+    source = geom.name
     if (draft is None) == (displacement is None):
         raise ShiprollInputError(f"{source}: give exactly one of draft, displacement")
-    geom = HullGeometry(offsets)
     if draft is None:
         if not displacement > 0:
             raise ShiprollInputError(f"displacement: expected a value > 0 kg, received {displacement!r}")
         draft = _draft_for_volume(geom, displacement / density, source)
-    elif not 0 < draft < offsets.depth:
-        raise ShiprollInputError(f"draft: expected 0 < draft < depth {offsets.depth:g} m, received {draft!r}")
+    elif not geom.bottom < draft < geom.depth:
+        raise ShiprollInputError(f"draft: expected {geom.bottom:g} < draft < depth {geom.depth:g} m, received {draft!r}")
     imm = geom.immersion(draft)
     if imm.volume <= 0:
         raise ShiprollInputError(f"{source}: nothing is immersed at draft {draft:g} m")
@@ -83,7 +87,7 @@ def _balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
         def f(d):
             return geom.immersion(_levels(geom, d, wave), heel).volume - volume
 
-        lo, hi = -geom.offsets.depth * 2, geom.offsets.depth * 3
+        lo, hi = -geom.depth * 2, geom.depth * 3
         d = brentq(f, lo, hi, xtol=1e-12)
         return d, 0.0
     g = np.array([lcg, 0.0, kg])
@@ -92,7 +96,7 @@ def _balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
         d, trim = p
         imm = geom.immersion(_levels(geom, d, wave), heel, trim, lcg)
         lever = (imm.centre - g) @ longitudinal_direction(heel, trim)
-        return [imm.volume / volume - 1.0, lever / geom.offsets.length]
+        return [imm.volume / volume - 1.0, lever / geom.length]
 
     sol = root(equations, guess, method="hybr", options={"xtol": 1e-12})
     if not sol.success:
@@ -109,7 +113,9 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
     A heel at which no balance is found is NaN with its reason in attrs (a recorded outcome).
     """
     base = hydrostatics(offsets, kg, draft, displacement, density)
-    geom = HullGeometry(offsets)
+    geom = geometry(offsets)
+    if wave is not None and geom.x is None:
+        raise ShiprollInputError(f"{geom.name}: waves need the offsets path (the mesh path is calm water only)")
     volume = base["volume"]
     lcg = base["lcb"]  # the loading floats upright on an even keel: LCG above LCB
     heels = np.asarray(heel_deg, dtype=float)
@@ -135,7 +141,7 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
          "water_level": ("heel", level, {"long_name": "water surface height above the baseline at LCG (sinkage balance)", "units": "m"}),
          "trim": ("heel", np.degrees(trims), {"long_name": "trim, bow down positive", "units": "deg"})},
         coords={"heel": coordinate(heels, "heel", "heel angle, port side up", "deg")},
-        attrs={**provenance("gz_curve", {"hull": offsets.name, "kg": kg, "draft": base["draft"], "density": density,
+        attrs={**provenance("gz_curve", {"hull": geom.name, "kg": kg, "draft": base["draft"], "density": density,
                                          "free_trim": free_trim, "wave": wave},
                             {"integration": "trapezoid over stations, exact polygons"}),
                "gm": base["gm"] if wave is None else gm_on_wave(offsets, kg, wave, base["draft"], density),
