@@ -188,3 +188,19 @@ def test_trawler_like_hull_default_ship_sizing():
     assert 60 < calm.attrs["angle_of_vanishing_stability"] < 90
     passage = gm_along_wave(loading.offsets, loading.kg, loading.offsets.length, 1.2, 8, displacement=loading.displacement)
     assert 0.1 < passage.attrs["delta_gm"] / 0.37 < 0.4  # in the range where parametric roll matters
+
+
+def test_smith_correction_factors_and_effect():
+    import math
+
+    from shiproll.descriptions.hull import trawler_like_hull
+    from shiproll.studies.hull import gm_along_wave, smith_factors
+
+    # box: every section's centre of buoyancy lies T/2 below the waterline
+    f = smith_factors(box_barge(20, 6, 3), 1.5, 20.0)
+    assert np.allclose(f, math.exp(-2 * math.pi / 20.0 * 0.75))
+    assert np.allclose(smith_factors(box_barge(20, 6, 3), 1.5, 1e7), 1.0, atol=1e-6)  # very long waves: no effect
+    hull = trawler_like_hull(stations=21)
+    plain = gm_along_wave(hull, 2.6106, 21.0, 1.2, 8, displacement=170e3)
+    smith = gm_along_wave(hull, 2.6106, 21.0, 1.2, 8, displacement=170e3, smith=True)
+    assert 0.3 * plain.attrs["delta_gm"] < smith.attrs["delta_gm"] < plain.attrs["delta_gm"]

@@ -691,9 +691,10 @@ def _wave_profile(offsets, wave_length, wave_height, crest_x):
 @click.option("--wave-length", type=FLOAT, required=True, help="Wave length [m].")
 @click.option("--wave-height", type=FLOAT, required=True, help="Crest-to-trough height [m].")
 @click.option("--positions", type=int, default=24, show_default=True, help="Crest positions over one wave length.")
+@click.option("--smith", is_flag=True, help="Apply the simplified Smith correction (pressure decay with depth).")
 @json_option
 @out_option()
-def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wave_height, positions, as_json, out):
+def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wave_height, positions, smith, as_json, out):
     """GM along a wave passage (heave and pitch balanced at each crest position): dGM for the Mathieu studies."""
     from shiproll.studies.hull import gm_along_wave
 
@@ -702,7 +703,8 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wa
     if positions < 2:
         raise ShiprollInputError(f"--positions: expected at least 2, received {positions}")
     ds = gm_along_wave(offsets, kg, _positive(wave_length, "--wave-length"),
-                       _nonnegative(wave_height, "--wave-height"), positions, draft, displacement, _positive(density, "--density"))
+                       _nonnegative(wave_height, "--wave-height"), positions, draft, displacement, _positive(density, "--density"),
+                       smith)
     if out:
         write_result(ds, out, "gm_along_wave")
     _emit({k: ds.attrs[k] for k in ("gm_calm", "gm_mean", "gm_max", "gm_min", "delta_gm")} |

@@ -65,16 +65,29 @@ def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, di
 class WaveProfile:
     """A regular wave along the ship (head or following seas): eta(x) = A cos(k (x - crest_x)).
 
-    Hydrostatic (Froude-Krylov) pressure on the instantaneous wetted hull, without the Smith
-    correction; ``height`` = 2 A [m], ``length`` [m], ``crest_x`` [m from the aft perpendicular].
+    Hydrostatic (Froude-Krylov) pressure on the instantaneous wetted hull; ``height`` = 2 A [m],
+    ``length`` [m], ``crest_x`` [m from the aft perpendicular]. ``smith`` (optional) gives each
+    station's factor on the elevation, exp(-k d_i) with d_i the depth of that section's calm-water
+    centre of buoyancy below the waterline: the simplified Smith correction (the orbital pressure
+    decays with depth), see :func:`smith_factors`.
     """
 
     length: float
     height: float
     crest_x: float = 0.0
+    smith: tuple | None = None
 
     def elevation(self, x):
-        return 0.5 * self.height * np.cos(2 * math.pi / self.length * (np.asarray(x) - self.crest_x))
+        eta = 0.5 * self.height * np.cos(2 * math.pi / self.length * (np.asarray(x) - self.crest_x))
+        return eta if self.smith is None else eta * np.asarray(self.smith)
+
+
+def smith_factors(offsets: HullOffsets, draft: float, wave_length: float) -> tuple:
+    """exp(-k d_i) per station, d_i = draft - (height of the section's centroid at the calm draft)."""
+    geom = HullGeometry(offsets)
+    _, _, cz = geom._sections(np.full(geom.x.shape, float(draft)), 0.0)
+    depth = np.clip(draft - cz, 0.0, None)
+    return tuple(np.exp(-2 * math.pi / wave_length * depth))
 
 
 def _levels(geom, d, wave):
@@ -185,17 +198,23 @@ def gm_on_wave(offsets: HullOffsets, kg: float, wave: WaveProfile, draft: float 
 
 
 def gm_along_wave(offsets: HullOffsets, kg: float, wave_length: float, wave_height: float, positions: int = 24,
-                  draft: float | None = None, displacement: float | None = None, density: float = SEA_WATER) -> xr.Dataset:
-    """GM as a wave crest passes the ship: crest from the aft perpendicular over one wave length."""
+                  draft: float | None = None, displacement: float | None = None, density: float = SEA_WATER,
+                  smith: bool = False) -> xr.Dataset:
+    """GM as a wave crest passes the ship: crest from the aft perpendicular over one wave length
+    (``smith``: with the simplified Smith correction)."""
     crests = np.linspace(0.0, wave_length, positions, endpoint=False)
-    gm = np.array([gm_on_wave(offsets, kg, WaveProfile(wave_length, wave_height, c), draft, density, displacement)
+    factors = None
+    if smith:
+        factors = smith_factors(offsets, hydrostatics(offsets, kg, draft, displacement, density)["draft"], wave_length)
+    gm = np.array([gm_on_wave(offsets, kg, WaveProfile(wave_length, wave_height, c, factors), draft, density, displacement)
                    for c in crests])
     calm = hydrostatics(offsets, kg, draft, displacement, density)["gm"]
     return xr.Dataset(
         {"gm": ("crest_x", gm, {"long_name": "GM balanced in heave and pitch on the wave", "units": "m"})},
         coords={"crest_x": coordinate(crests, "crest_x", "wave crest position from the aft perpendicular", "m")},
         attrs={**provenance("gm_along_wave", {"hull": offsets.name, "kg": kg, "wave_length": wave_length,
-                                              "wave_height": wave_height}, {"pressure": "hydrostatic (Froude-Krylov), no Smith correction"}),
+                                              "wave_height": wave_height, "smith": smith},
+                            {"pressure": "hydrostatic (Froude-Krylov)" + (", simplified Smith correction" if smith else "")}),
                "gm_calm": calm, "gm_max": float(gm.max()), "gm_min": float(gm.min()),
                "delta_gm": float((gm.max() - gm.min()) / 2), "gm_mean": float(gm.mean())},
     )
