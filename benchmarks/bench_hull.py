@@ -4,8 +4,6 @@
     python benchmarks/bench_hull.py
 """
 
-import time
-
 import numpy as np
 
 from shiproll.descriptions.hull import trawler_like_hull
@@ -13,11 +11,8 @@ from shiproll.models.hydrostatics import HullGeometry
 from shiproll.studies.hull import gm_along_wave, gz_curve
 
 
-def timed(label, fn):
-    start = time.perf_counter()
-    result = fn()
-    print(f"{label:62s} {time.perf_counter() - start:7.3f} s")
-    return result
+
+from _timing import timed  # noqa: E402  (scripts run from benchmarks/ or the root)
 
 
 def main():

@@ -12,14 +12,8 @@ import numba
 from shiproll.studies.mathieu import ChartAxes, critical_gm_ratio, stability_chart, unstable_intervals
 
 
-def timed(label, fn, repeat=3):
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = fn()
-        best = min(best, time.perf_counter() - start)
-    print(f"{label:58s} {best:8.3f} s")
-    return result
+
+from _timing import timed  # noqa: E402  (scripts run from benchmarks/ or the root)
 
 
 def main():

@@ -4,8 +4,6 @@ Prints its figures; run as
     python benchmarks/bench_model_tests.py
 """
 
-import time
-
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -19,11 +17,8 @@ def record(n):
     return t, sol.y[0] + 0.01 + 1e-4 * t + np.random.default_rng(0).normal(0, 0.001, n)
 
 
-def timed(label, fn):
-    start = time.perf_counter()
-    result = fn()
-    print(f"{label:62s} {time.perf_counter() - start:7.3f} s")
-    return result
+
+from _timing import timed  # noqa: E402  (scripts run from benchmarks/ or the root)
 
 
 def main():
