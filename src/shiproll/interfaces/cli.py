@@ -84,8 +84,10 @@ def cli():
     """shiproll: roll stability of ships in waves.
 
     Mathieu/Floquet stability charts and thresholds of parametric roll, nonlinear roll and the
-    stability of its steady response, linear stability of the equations of motion. SI units and
-    radians inside; degrees and knots only where a flag or key says so.
+    stability of its steady response, linear stability of the equations of motion; U-tube
+    anti-roll tanks and the analysis of their decay and forced-oscillation tests; hull
+    hydrostatics, GZ and GM on waves, restoring coefficients. SI units and radians inside;
+    degrees and knots only where a flag or key says so.
     """
 
 
@@ -234,7 +236,7 @@ def mathieu_intervals(gm_ratio, damping_ratio, ratio_min, ratio_max, as_json):
     _emit({"intervals": [list(b) for b in bands], "h": gm_ratio, "damping_ratio": damping_ratio}, as_json)
 
 
-@cli.group()
+@cli.group(short_help="Nonlinear roll: time histories, steady response, Floquet stability.")
 def roll():
     """Nonlinear roll (seed 002 eq. 11): time histories, steady response, Floquet stability."""
 
@@ -446,7 +448,7 @@ def tank_tuning_command(file, preset, tuning, mass, as_json, out):
            "best_mass_ratio": float(ds["mass_ratio"][best["mass_ratio"]]), "out": str(out) if out else None}, as_json)
 
 
-@cli.command()
+@cli.command(short_help="Free-decay analysis of a tank or roll record (seed 001, Fig. 6).")
 @click.argument("file", type=click.Path(path_type=Path))
 @angle_unit_option
 @click.option("--amplitude", type=FLOAT, help="Amplitude for the equivalent damping, in --angle-unit (default: the first).")
@@ -477,7 +479,7 @@ def decay(file, angle_unit, amplitude, cubic, no_ode_fit, as_json, plot):
     _emit(result.summary(angle_unit), as_json)
 
 
-@cli.command()
+@cli.command(short_help="Forced-oscillation analysis: first harmonics, tables, fluid moment.")
 @click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
 @angle_unit_option
 @click.option("--empty", "empty_files", multiple=True, type=click.Path(path_type=Path),
@@ -566,7 +568,7 @@ def validate(case, as_json, out_dir):
 
 @cli.group()
 def hull():
-    """Hull form to restoring: hydrostatics and GZ from offsets (issue 4, calm water so far)."""
+    """Hull form to restoring: hydrostatics, GZ and GM in calm water and on waves, restoring coefficients."""
 
 
 def _hull_input(file, preset):
