@@ -733,6 +733,38 @@ def hull_mesh(file, preset, girth_points, out):
     click.echo(f"wrote {out}: {len(geom.mesh.faces)} triangles, volume {geom.mesh.volume:.4g} m^3")
 
 
+@hull.command("hydrodynamics")
+@_with_hull_options
+@click.option("--frequencies", default="0.3:2.5:23", show_default=True, help="START:STOP:COUNT [rad/s].")
+@click.option("--panel-size", type=FLOAT, default=0.7, show_default=True, help="Largest panel length [m].")
+@click.option("--cache", "cache_dir", type=click.Path(path_type=Path), help="Cache folder (default $SHIPROLL_CACHE or ~/.cache/shiproll).")
+@click.option("--precomputed", is_flag=True, help="Show the bundled trawler-like ship's values (no BEM run).")
+@click.option("--at", "at_frequency", type=FLOAT, help="Print the coefficients interpolated at this frequency [rad/s].")
+@json_option
+@click.option("--out", type=click.Path(path_type=Path), help="Write the table (.nc or .csv).")
+def hull_hydrodynamics(file, preset, draft, displacement, kg, density, frequencies, panel_size, cache_dir, precomputed,
+                       at_frequency, as_json, out):
+    """Added mass and radiation damping in heave, roll and pitch (Capytaine BEM, extra 'bem')."""
+    from shiproll.studies.hydrodynamics import capytaine_coefficients, coefficients_at, precomputed_trawler
+
+    out = check_out_path(out) if out else None
+    if precomputed:
+        ds = precomputed_trawler()
+    else:
+        offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+        if not hasattr(offsets, "sections"):
+            raise ShiprollInputError("hydrodynamics needs offsets (CSV, [hull] TOML or preset)")
+        ds = capytaine_coefficients(offsets, kg, _frequencies(frequencies), draft, displacement,
+                                    _positive(density, "--density"), _positive(panel_size, "--panel-size"), cache_dir)
+    if out:
+        write_result(ds, out)
+    summary = {"source": ds.attrs.get("source"), "frequencies": ds["frequency"].values.tolist(), "out": str(out) if out else None}
+    w = _positive(at_frequency, "--at") if at_frequency is not None else float(ds["frequency"].values[len(ds["frequency"]) // 2])
+    summary["at_frequency"] = w
+    summary["coefficients"] = coefficients_at(ds, w)
+    _emit(summary, as_json)
+
+
 @hull.command("coefficients")
 @_with_hull_options
 @click.option("--wave-length", type=FLOAT, help="Wave length [m] for the wave-passage terms.")
