@@ -63,3 +63,19 @@ def test_cli_precomputed(capsys):
     assert main(["hull", "hydrodynamics", "--precomputed", "--at", "0.86", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["coefficients"]["a33"] > 0 and data["coefficients"]["b44"] > 0
+
+
+def test_user_table_and_cli(tmp_path, capsys):
+    import json
+
+    from shiproll.interfaces.cli import main
+
+    path = tmp_path / "h.toml"
+    path.write_text("[hydrodynamics]\nsource = 'strip theory, my notes'\nfrequency = [0.5, 1.0]\n"
+                    "a33 = [4e5, 3e5]\na44 = [1e5, 1e5]\na55 = [7e6, 6e6]\nb33 = [1e5, 2e5]\nb44 = [300, 400]\nb55 = [5e5, 6e5]\n")
+    assert main(["hull", "hydrodynamics", "--table", str(path), "--at", "0.75", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["coefficients"]["a33"] == pytest.approx(3.5e5) and data["source"] == "strip theory, my notes"
+    path.write_text("[hydrodynamics]\nfrequency = [0.5, 1.0]\na33 = [4e5]\n")
+    assert main(["hull", "hydrodynamics", "--table", str(path)]) == 2
+    assert "a33: expected 2 finite values" in capsys.readouterr().err

@@ -204,3 +204,16 @@ def test_smith_correction_factors_and_effect():
     plain = gm_along_wave(hull, 2.6106, 21.0, 1.2, 8, displacement=170e3)
     smith = gm_along_wave(hull, 2.6106, 21.0, 1.2, 8, displacement=170e3, smith=True)
     assert 0.3 * plain.attrs["delta_gm"] < smith.attrs["delta_gm"] < plain.attrs["delta_gm"]
+
+
+def test_negative_gm_angle_of_loll_and_no_equilibrium():
+    import math
+
+    b = box_barge(20, 6, 3)
+    # wall-sided box with GM < 0: loll where GM + BM tan^2(phi) / 2 = 0
+    h = hydrostatics(b, kg=2.8, draft=1.5)
+    expected = math.degrees(math.atan(math.sqrt(-2 * h["gm"] / h["bm"])))
+    assert h["gm"] < 0 and h["angle_of_loll"] == pytest.approx(expected, abs=0.05)
+    assert hydrostatics(b, kg=2.0, draft=1.5)["angle_of_loll"] is None
+    with pytest.raises(ShiprollInputError, match="no stable equilibrium"):
+        hydrostatics(b, kg=8.0, draft=1.5)

@@ -101,3 +101,17 @@ def test_cli_coefficients(capsys, tmp_path):
     assert data["K_phi"] < 0 and out.read_text().startswith("# Third-order")
     assert main(["hull", "coefficients", "--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-amplitude", "0.5"]) == 2
     assert "--wave-length" in capsys.readouterr().err
+
+
+def test_coefficients_file_round_trip_and_hand_written_errors(tmp_path, box):
+    from shiproll.errors import ShiprollInputError
+    from shiproll.studies.coefficients import read_coefficients
+
+    restoring, _ = box
+    path = tmp_path / "c.toml"
+    path.write_text(coefficients_toml(fit_restoring(restoring, 0.3, 0.3, 0.02, samples=300)))
+    data = read_coefficients(path)
+    assert data["calm"]["K_phi"] < 0 and "Z_z" in data["calm"]
+    path.write_text("[calm]\nK_phi = -1e6\nK_phi2 = 3.0\n")  # an even term in the roll moment breaks symmetry
+    with pytest.raises(ShiprollInputError, match="unknown coefficient 'K_phi2'"):
+        read_coefficients(path)

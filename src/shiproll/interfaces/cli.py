@@ -739,16 +739,32 @@ def hull_mesh(file, preset, girth_points, out):
 @click.option("--panel-size", type=FLOAT, default=0.7, show_default=True, help="Largest panel length [m].")
 @click.option("--cache", "cache_dir", type=click.Path(path_type=Path), help="Cache folder (default $SHIPROLL_CACHE or ~/.cache/shiproll).")
 @click.option("--precomputed", is_flag=True, help="Show the bundled trawler-like ship's values (no BEM run).")
+@click.option("--table", "table_file", type=click.Path(path_type=Path), help="A TOML file with a user's [hydrodynamics] table.")
 @click.option("--at", "at_frequency", type=FLOAT, help="Print the coefficients interpolated at this frequency [rad/s].")
 @json_option
 @click.option("--out", type=click.Path(path_type=Path), help="Write the table (.nc or .csv).")
 def hull_hydrodynamics(file, preset, draft, displacement, kg, density, frequencies, panel_size, cache_dir, precomputed,
-                       at_frequency, as_json, out):
-    """Added mass and radiation damping in heave, roll and pitch (Capytaine BEM, extra 'bem')."""
-    from shiproll.studies.hydrodynamics import capytaine_coefficients, coefficients_at, precomputed_trawler
+                       table_file, at_frequency, as_json, out):
+    """Added mass and radiation damping in heave, roll and pitch: a user's table (--table), the
+    bundled trawler values (--precomputed), or computed by Capytaine's BEM (extra 'bem')."""
+    from shiproll.studies.hydrodynamics import (
+        capytaine_coefficients,
+        coefficients_at,
+        precomputed_trawler,
+        user_coefficients,
+    )
 
     out = check_out_path(out) if out else None
-    if precomputed:
+    if precomputed and table_file:
+        raise ShiprollInputError("give at most one of --precomputed, --table")
+    if table_file is not None:
+        from shiproll.descriptions.files import read_toml
+
+        data = read_toml(table_file)
+        if "hydrodynamics" not in data:
+            raise ShiprollInputError(f"{table_file}: missing section [hydrodynamics]")
+        ds = user_coefficients(data["hydrodynamics"], f"{table_file} [hydrodynamics]")
+    elif precomputed:
         ds = precomputed_trawler()
     else:
         offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)

@@ -195,3 +195,27 @@ def model_against_exact(restoring: HydrostaticRestoring, ds: xr.Dataset, heave_r
         out[dim] = coordinate(values, dim, axis, "m" if axis == "z" else "rad")
     coords = {k: v for k, v in out.items() if k.endswith("_axis")}
     return xr.Dataset({k: v for k, v in out.items() if not k.endswith("_axis")}, coords=coords)
+
+
+def read_coefficients(path) -> dict:
+    """Read a coefficients TOML (written by ``coefficients_toml`` or by hand): {"calm": {...}, "wave": {...}}.
+
+    Calm keys are ``<force>_<term>`` with the allowed third-order terms; an unknown term is an error
+    naming the file and key. Values are SI numbers.
+    """
+    from pathlib import Path
+
+    from shiproll.descriptions.files import read_toml
+    from shiproll.errors import ShiprollInputError
+
+    data = read_toml(path)
+    allowed = {f"{f}_{t}" for f in ("Z", "M") for t in EVEN_TERMS} | {f"K_{t}" for t in ODD_TERMS}
+    calm = data.get("calm", {})
+    if not isinstance(calm, dict) or not calm:
+        raise ShiprollInputError(f"{Path(path)}: expected a [calm] table of coefficients")
+    for key, value in calm.items():
+        if key not in allowed:
+            raise ShiprollInputError(f"{Path(path)} [calm]: unknown coefficient {key!r}; allowed {sorted(allowed)}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ShiprollInputError(f"{Path(path)} [calm]: {key}: expected a finite number, received {value!r}")
+    return {"calm": {k: float(v) for k, v in calm.items()}, "wave": dict(data.get("wave", {})), "fit": dict(data.get("fit", {}))}

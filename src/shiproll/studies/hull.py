@@ -53,12 +53,34 @@ def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, di
     area, x_f, i_t, i_l = geom.waterplane(draft)
     kb = float(imm.centre[2])
     bm, bm_l = i_t / imm.volume, i_l / imm.volume
+    loll = None
+    if kb + bm - kg <= 0:  # upright is not stable: is there a heeled (loll) equilibrium at all?
+        loll = _angle_of_loll(geom, imm.volume, float(imm.centre[0]), kg, float(draft))
+        if loll is None:
+            raise ShiprollInputError(
+                f"kg: KG = {kg:g} m gives no stable equilibrium: GM = {kb + bm - kg:.4g} m and GZ <= 0 at every heel up to 90 deg")
     return {
         "volume": imm.volume, "displacement": imm.volume * density, "draft": float(draft),
         "kb": kb, "bm": bm, "gm": kb + bm - kg, "bm_l": bm_l, "gm_l": kb + bm_l - kg,
         "lcb": float(imm.centre[0]), "lcf": float(x_f), "waterplane_area": float(area), "i_t": float(i_t),
-        "i_l": float(i_l), "kg": kg, "density": density,
+        "i_l": float(i_l), "kg": kg, "density": density, "angle_of_loll": loll,
     }
+
+
+def _angle_of_loll(geom, volume, lcg, kg, draft):
+    """First heel [deg] up to 90 where GZ turns positive (the ship lolls there); None if it never does."""
+    previous, prev_h = None, 0.0
+    for h in np.arange(1.0, 90.5, 1.0):
+        phi = math.radians(h)
+        d, trim = _balance(geom, volume, phi, lcg, kg, False, [draft, 0.0])
+        imm = geom.immersion(d, phi, trim, lcg)
+        gz = float((np.array([lcg, 0.0, kg]) - imm.centre) @ transverse_direction(phi))
+        if gz > 0:
+            if previous is None:
+                return h
+            return float(prev_h + (h - prev_h) * (-previous) / (gz - previous))
+        previous, prev_h = gz, h
+    return None
 
 
 @dataclass(frozen=True)

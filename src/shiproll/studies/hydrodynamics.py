@@ -111,3 +111,54 @@ def coefficients_at(ds: xr.Dataset, frequency: float) -> dict:
             for j, dj in enumerate(DOFS):
                 out[f"{short}{'345'[i]}{'345'[j]}"] = float(at[name].sel(influenced_dof=di, radiating_dof=dj))
     return out
+
+
+TABLE_KEYS = ("frequency", "a33", "a44", "a55", "a35", "a53", "b33", "b44", "b55", "b35", "b53", "source")
+
+
+def user_coefficients(m: dict, source: str) -> xr.Dataset:
+    """A user's table: [hydrodynamics] with ``frequency`` [rad/s] and lists a33, a44, a55, b33, b44,
+    b55 (required) and a35, a53, b35, b53 (optional, default 0), SI, one value per frequency;
+    ``source`` says where the numbers come from."""
+    from shiproll.descriptions._checks import no_unknown_keys
+
+    no_unknown_keys(m, TABLE_KEYS, source)
+    try:
+        w = np.asarray(m["frequency"], dtype=float)
+    except KeyError:
+        raise ShiprollInputError(f"{source}: missing key 'frequency'") from None
+    except (TypeError, ValueError):
+        raise ShiprollInputError(f"{source}: frequency: expected a list of numbers, received {m['frequency']!r}") from None
+    if w.ndim != 1 or w.size < 1 or np.any(~np.isfinite(w)) or np.any(w <= 0) or np.any(np.diff(w) <= 0):
+        raise ShiprollInputError(f"{source}: frequency: expected increasing values > 0 rad/s, received {m['frequency']!r}")
+
+    def column(key, required):
+        if key not in m:
+            if required:
+                raise ShiprollInputError(f"{source}: missing key {key!r}")
+            return np.zeros(w.size)
+        try:
+            v = np.asarray(m[key], dtype=float)
+        except (TypeError, ValueError):
+            raise ShiprollInputError(f"{source}: {key}: expected a list of numbers, received {m[key]!r}") from None
+        if v.shape != w.shape or np.any(~np.isfinite(v)):
+            raise ShiprollInputError(f"{source}: {key}: expected {w.size} finite values, received {m[key]!r}")
+        if key[1] == key[2] and np.any(v < 0):
+            raise ShiprollInputError(f"{source}: {key}: a diagonal coefficient must be >= 0, received {v.min():g}")
+        return v
+
+    a = np.zeros((w.size, 3, 3))
+    b = np.zeros((w.size, 3, 3))
+    index = {"3": 0, "4": 1, "5": 2}
+    for key in ("a33", "a44", "a55", "b33", "b44", "b55", "a35", "a53", "b35", "b53"):
+        target = a if key[0] == "a" else b
+        target[:, index[key[1]], index[key[2]]] = column(key, key[1] == key[2])
+    dims = ("frequency", "influenced_dof", "radiating_dof")
+    return xr.Dataset(
+        {"added_mass": (dims, a, {"long_name": "added mass", "units": "SI"}),
+         "radiation_damping": (dims, b, {"long_name": "radiation damping", "units": "SI"})},
+        coords={"frequency": coordinate(w, "frequency", "encounter frequency", "rad/s"),
+                "influenced_dof": list(DOFS), "radiating_dof": list(DOFS)},
+        attrs={**provenance("hydrodynamic_coefficients", {"table": source}, {"solver": "given by the user"}),
+               "source": str(m.get("source", f"given by the user in {source}"))},
+    )
