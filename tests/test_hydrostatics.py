@@ -217,3 +217,27 @@ def test_negative_gm_angle_of_loll_and_no_equilibrium():
     assert hydrostatics(b, kg=2.0, draft=1.5)["angle_of_loll"] is None
     with pytest.raises(ShiprollInputError, match="no stable equilibrium"):
         hydrostatics(b, kg=8.0, draft=1.5)
+
+
+def test_given_trim_box_exact_and_cli(tmp_path, capsys):
+    import json
+    import math
+
+    from shiproll.interfaces.cli import main
+
+    theta = math.radians(2.0)
+    b = box_barge(20, 6, 3, stations=81)
+    h = hydrostatics(b, 2.0, draft=1.5, trim=theta)
+    # the water surface is 1.5 m above the baseline amidships along the vertical: V = L B d / cos(theta)
+    assert h["volume"] == pytest.approx(20 * 6 * 1.5 / math.cos(theta), rel=1e-12)
+    assert h["lcb"] - 10 == pytest.approx(20**2 * math.sin(theta) / (12 * 1.5), rel=1e-3)  # forward, bow down
+    assert h["waterplane_area"] == pytest.approx(120.0)
+    path = tmp_path / "h.toml"
+    path.write_text("[hull]\npreset = 'box'\ndraft = 1.5\nkg = 2.0\ntrim_deg = 2.0\n")
+    assert main(["hull", "info", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["trim"] == pytest.approx(theta)
+    assert main(["hull", "gz", str(path), "--angles", "0:30:10", "--json"]) == 0
+    gz = json.loads(capsys.readouterr().out)["gz"]
+    assert gz[0] == pytest.approx(0.0, abs=1e-12) and gz[1] > 0
+    assert main(["hull", "gz", str(path), "--free-trim"]) == 2
+    assert "exclude each other" in capsys.readouterr().err

@@ -2,6 +2,7 @@
 top as (z [m] above the baseline, half-breadth y [m] >= 0), port-starboard symmetric."""
 
 import csv
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -175,13 +176,15 @@ HULL_KEYS = {"offsets", "preset", "draft", "displacement", "kg", "trim_deg", "de
 
 @dataclass(frozen=True)
 class HullLoading:
-    """A hull with its loading: exactly one of draft [m] / displacement [kg]; KG [m]; water density."""
+    """A hull with its loading: exactly one of draft [m] (amidships) / displacement [kg]; KG [m];
+    water density [kg/m^3]; static trim [rad, bow down]."""
 
     offsets: HullOffsets
     kg: float
     draft: float | None = None
     displacement: float | None = None
     density: float = 1025.0
+    trim: float = 0.0
 
 
 def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loader) -> HullLoading:
@@ -193,16 +196,14 @@ def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loade
     if not isinstance(m[which], str):
         raise ShiprollInputError(f"{source}: {which}: expected text, received {m[which]!r}")
     offsets = read_offsets(base_dir / m["offsets"]) if which == "offsets" else preset_loader(m["preset"])
-    if "trim_deg" in m and number(m["trim_deg"], "trim_deg", source) != 0.0:
-        raise ShiprollInputError(f"{source}: trim_deg: a given static trim is not supported yet; use 0 or balance trim "
-                                 "with --free-trim")
     load = exactly_one(m, ("draft", "displacement"), source)
     if "kg" not in m:
         raise ShiprollInputError(f"{source}: missing key 'kg'")
     return HullLoading(offsets, number(m["kg"], "kg", source),
                        draft=number(m["draft"], "draft", source, gt=0) if load == "draft" else None,
                        displacement=number(m["displacement"], "displacement", source, gt=0) if load == "displacement" else None,
-                       density=number(m.get("density", 1025.0), "density", source, gt=0))
+                       density=number(m.get("density", 1025.0), "density", source, gt=0),
+                       trim=math.radians(number(m.get("trim_deg", 0.0), "trim_deg", source, gt=-20, lt=20)))
 
 
 def mesh_from_offsets(offsets: HullOffsets, girth_points: int = 48):

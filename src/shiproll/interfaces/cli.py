@@ -595,15 +595,23 @@ def _hull_input(file, preset):
     return read_offsets(file), None
 
 
-def _loaded_hull(file, preset, draft, displacement, kg):
-    """Offsets and loading: flags first, then the file's [hull] loading."""
+def _loaded_hull(file, preset, draft, displacement, kg, trim_deg=None):
+    """Offsets and loading: flags first, then the file's [hull] loading. Returns the trim [rad] too
+    when ``trim_deg`` is passed (``False`` to leave it out)."""
     offsets, loading = _hull_input(file, preset)
+    if trim_deg is False and loading is not None and loading.trim:
+        raise ShiprollInputError(f"{file}: trim_deg: this command works at an even keel, received "
+                                 f"{math.degrees(loading.trim):g} deg")
+    if trim_deg is not False:
+        trim = math.radians(_finite(trim_deg, "--trim-deg")) if trim_deg is not None else (loading.trim if loading else 0.0)
     if loading is not None and draft is None and displacement is None:
         draft, displacement = loading.draft, loading.displacement
     if kg is None:
         if loading is None:
             raise ShiprollInputError("--kg: the height of G above the baseline [m] is needed")
         kg = loading.kg
+    if trim_deg is not False:
+        return offsets, draft, displacement, _finite(kg, "--kg"), trim
     return offsets, draft, displacement, _finite(kg, "--kg")
 
 
@@ -614,6 +622,7 @@ hull_options = [
     click.option("--displacement", type=FLOAT, help="Mass displacement [kg] (or give --draft)."),
     click.option("--kg", type=FLOAT, help="Height of G above the baseline [m] (default: the [hull] file's)."),
     click.option("--density", type=FLOAT, default=1025.0, show_default=True, help="Water density [kg/m^3]."),
+    click.option("--trim-deg", type=FLOAT, help="Static trim [deg, bow down] (default: the [hull] file's, else 0)."),
 ]
 
 
@@ -626,7 +635,7 @@ def _with_hull_options(fn):
 @hull.command("info")
 @_with_hull_options
 @json_option
-def hull_info(file, preset, draft, displacement, kg, density, as_json):
+def hull_info(file, preset, draft, displacement, kg, density, trim_deg, as_json):
     """Calm-water hydrostatics: volume, KB, BM, GM, waterplane area and centres.
 
     FILE is an offsets CSV with a header x,z,y (station from the aft perpendicular, height above
@@ -635,9 +644,9 @@ def hull_info(file, preset, draft, displacement, kg, density, as_json):
     """
     from shiproll.studies.hull import hydrostatics
 
-    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, trim_deg)
     _positive(density, "--density")
-    _emit(hydrostatics(offsets, kg, draft, displacement, density), as_json)
+    _emit(hydrostatics(offsets, kg, draft, displacement, density, trim), as_json)
 
 
 @hull.command("gz")
@@ -649,7 +658,7 @@ def hull_info(file, preset, draft, displacement, kg, density, as_json):
 @click.option("--crest-x", type=FLOAT, help="Crest position from the aft perpendicular [m]; default amidships.")
 @json_option
 @out_option()
-def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, wave_length, wave_height, crest_x,
+def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, free_trim, wave_length, wave_height, crest_x,
             as_json, out):
     """GZ curve to large heel, sinkage (and trim) balanced at each angle; in calm water or on a wave."""
     import numpy as np
@@ -662,17 +671,23 @@ def hull_gz(file, preset, draft, displacement, kg, density, angles, free_trim, w
         raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
     if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
-    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, trim_deg)
     out = check_out_path(out) if out else None
     wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
     ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement,
-                  _positive(density, "--density"), free_trim, wave)
+                  _positive(density, "--density"), free_trim, wave, trim)
     if out:
         write_result(ds, out, "gz_curve")
     _emit({"heel_deg": ds["heel"].values.tolist(), "gz": ds["gz"].values.tolist(), "gm": ds.attrs["gm"],
            "angle_of_vanishing_stability": ds.attrs["angle_of_vanishing_stability"], "max_gz": ds.attrs["max_gz"],
            "heel_at_max_gz": ds.attrs["heel_at_max_gz"], "problems": ds.attrs["problems"],
            "out": str(out) if out else None}, as_json)
+
+
+def _no_trim(trim_deg, command):
+    if trim_deg not in (None, 0.0):
+        raise ShiprollInputError(f"--trim-deg: 'hull {command}' works at the loading's even keel (heave and pitch "
+                                 f"are its own variables); received {trim_deg}")
 
 
 def _wave_profile(offsets, wave_length, wave_height, crest_x):
@@ -696,11 +711,12 @@ def _wave_profile(offsets, wave_length, wave_height, crest_x):
 @click.option("--smith", is_flag=True, help="Apply the simplified Smith correction (pressure decay with depth).")
 @json_option
 @out_option()
-def hull_gm_wave(file, preset, draft, displacement, kg, density, wave_length, wave_height, positions, smith, as_json, out):
+def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_length, wave_height, positions, smith, as_json, out):
     """GM along a wave passage (heave and pitch balanced at each crest position): dGM for the Mathieu studies."""
     from shiproll.studies.hull import gm_along_wave
 
-    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+    _no_trim(trim_deg, "gm-wave")
     out = check_out_path(out) if out else None
     if positions < 2:
         raise ShiprollInputError(f"--positions: expected at least 2, received {positions}")
@@ -743,7 +759,7 @@ def hull_mesh(file, preset, girth_points, out):
 @click.option("--at", "at_frequency", type=FLOAT, help="Print the coefficients interpolated at this frequency [rad/s].")
 @json_option
 @click.option("--out", type=click.Path(path_type=Path), help="Write the table (.nc or .csv).")
-def hull_hydrodynamics(file, preset, draft, displacement, kg, density, frequencies, panel_size, cache_dir, precomputed,
+def hull_hydrodynamics(file, preset, draft, displacement, kg, density, trim_deg, frequencies, panel_size, cache_dir, precomputed,
                        table_file, at_frequency, as_json, out):
     """Added mass and radiation damping in heave, roll and pitch: a user's table (--table), the
     bundled trawler values (--precomputed), or computed by Capytaine's BEM (extra 'bem')."""
@@ -767,7 +783,8 @@ def hull_hydrodynamics(file, preset, draft, displacement, kg, density, frequenci
     elif precomputed:
         ds = precomputed_trawler()
     else:
-        offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+        offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+        _no_trim(trim_deg, "hydrodynamics")
         if not hasattr(offsets, "sections"):
             raise ShiprollInputError("hydrodynamics needs offsets (CSV, [hull] TOML or preset)")
         ds = capytaine_coefficients(offsets, kg, _frequencies(frequencies), draft, displacement,
@@ -791,7 +808,7 @@ def hull_hydrodynamics(file, preset, draft, displacement, kg, density, frequenci
 @json_option
 @click.option("--out", type=click.Path(path_type=Path), help="Write the coefficients as TOML (.toml) or NetCDF (.nc).")
 @click.option("--plot", type=click.Path(path_type=Path), help="PNG of the exact restoring against the cubic model.")
-def hull_coefficients(file, preset, draft, displacement, kg, density, wave_length, wave_amplitude, heave_range,
+def hull_coefficients(file, preset, draft, displacement, kg, density, trim_deg, wave_length, wave_amplitude, heave_range,
                       roll_range_deg, pitch_range_deg, as_json, out, plot):
     """Third-order heave/roll/pitch restoring coefficients and wave-passage terms, fitted to the exact
     hydrostatic restoring of the hull (PHYSICS.md section 7), with the fit error and its growth with roll range."""
@@ -808,7 +825,8 @@ def hull_coefficients(file, preset, draft, displacement, kg, density, wave_lengt
         raise ShiprollInputError(f"--out: expected a .toml or .nc file, received {str(out)!r}")
     if plot is not None and Path(plot).suffix.lower() != ".png":
         raise ShiprollInputError(f"--plot: expected a .png file, received {str(plot)!r}")
-    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg)
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+    _no_trim(trim_deg, "coefficients")
     if (wave_amplitude > 0) != (wave_length is not None):
         raise ShiprollInputError("give --wave-length with a --wave-amplitude > 0, or neither")
     restoring = HydrostaticRestoring(floating_hull(offsets, kg, draft, displacement, _positive(density, "--density")))

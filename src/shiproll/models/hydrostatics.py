@@ -112,10 +112,12 @@ class HullGeometry:
                            np.trapezoid(area * cz, self.x)]) / volume
         return Immersion(volume, centre)
 
-    def waterplane(self, draft: float):
-        """Upright waterplane at ``draft``: area [m^2], centre of flotation x_F [m], transverse and
-        longitudinal second moments I_T, I_L about the centreline and about x_F [m^4]."""
-        half = np.array([self.offsets.half_breadth(i, draft) for i in range(self.x.size)])
+    def waterplane(self, draft: float, trim: float = 0.0, x_ref: float = 0.0):
+        """Waterplane at ``draft`` (at x_ref; with ``trim`` [rad] bow down the local level is
+        draft + (x - x_ref) tan(trim)), projected on the ship's baseline plane: area [m^2], centre
+        of flotation x_F [m], second moments I_T about the centreline and I_L about x_F [m^4]."""
+        levels = draft + (self.x - x_ref) * np.tan(trim)
+        half = np.array([self.offsets.half_breadth(i, levels[i]) for i in range(self.x.size)])
         # exact integrals for a half-breadth linear between stations (the model of the hull)
         h = np.diff(self.x)
         y0, y1, x0, x1 = half[:-1], half[1:], self.x[:-1], self.x[1:]

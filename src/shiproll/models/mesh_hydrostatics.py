@@ -71,8 +71,10 @@ class MeshGeometry:
             return Immersion(0.0, np.zeros(3))
         return Immersion(float(part.volume), np.asarray(part.center_mass, float))
 
-    def waterplane(self, draft: float):
+    def waterplane(self, draft: float, trim: float = 0.0, x_ref: float = 0.0):
         """Upright waterplane at ``draft`` from the mesh section: area, x_F, I_T, I_L (about x_F)."""
+        if trim:
+            raise ShiprollInputError(f"{self.name}: a given trim is supported on the offsets path only")
         section = self.mesh.section(plane_origin=[0, 0, draft], plane_normal=[0, 0, 1])
         if section is None:
             return 0.0, np.nan, 0.0, 0.0

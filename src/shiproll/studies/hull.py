@@ -21,36 +21,44 @@ def geometry(hull):
     return hull if hasattr(hull, "immersion") else HullGeometry(hull)
 
 
-def _draft_for_volume(geom, volume: float, source: str) -> float:
+def _draft_for_volume(geom, volume: float, source: str, trim: float = 0.0, x_ref: float = 0.0) -> float:
     top, bottom = geom.depth, geom.bottom
     full = geom.immersion(top).volume
     if not 0 < volume < full:
         raise ShiprollInputError(
             f"{source}: the hull cannot float at {volume:.6g} m^3: it displaces {full:.6g} m^3 at its deck edge ({top:g} m)")
+    if trim:
+        lo, hi = bottom - geom.length, top + geom.length
+        return brentq(lambda d: geom.immersion(d, 0.0, trim, x_ref).volume - volume, lo, hi, xtol=1e-12)
     return brentq(lambda d: geom.immersion(d).volume - volume, bottom, top, xtol=1e-12)
 
 
 def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, displacement: float | None = None,
-                 density: float = SEA_WATER) -> dict:
-    """Upright calm-water particulars at a draft [m] or a mass displacement [kg] (give one).
+                 density: float = SEA_WATER, trim: float = 0.0) -> dict:
+    """Calm-water particulars at a draft [m] or a mass displacement [kg] (give one), upright, at a
+    given ``trim`` [rad, bow down] if any; the draft is then the one amidships (x = L/2 of the
+    stations) and LCG is taken at LCB (the loading floats at that trim).
 
     Returns volume [m^3], displacement [kg], draft, kb, bm, gm, bm_l, gm_l [m], lcb and lcf [m from
-    the aft perpendicular], waterplane_area [m^2], waterplane inertias i_t, i_l [m^4].
+    the aft perpendicular], waterplane_area [m^2], waterplane inertias i_t, i_l [m^4], trim [rad].
     """
     geom = geometry(offsets)
     source = geom.name
     if (draft is None) == (displacement is None):
         raise ShiprollInputError(f"{source}: give exactly one of draft, displacement")
+    if not (math.isfinite(trim) and abs(trim) < math.radians(20)):
+        raise ShiprollInputError(f"trim: expected |trim| < 20 deg, received {math.degrees(trim)!r} deg")
+    x_mid = geom.x[0] + geom.length / 2 if geom.x is not None else 0.0
     if draft is None:
         if not displacement > 0:
             raise ShiprollInputError(f"displacement: expected a value > 0 kg, received {displacement!r}")
-        draft = _draft_for_volume(geom, displacement / density, source)
+        draft = _draft_for_volume(geom, displacement / density, source, trim, x_mid)
     elif not geom.bottom < draft < geom.depth:
         raise ShiprollInputError(f"draft: expected {geom.bottom:g} < draft < depth {geom.depth:g} m, received {draft!r}")
-    imm = geom.immersion(draft)
+    imm = geom.immersion(draft, 0.0, trim, x_mid) if trim else geom.immersion(draft)
     if imm.volume <= 0:
         raise ShiprollInputError(f"{source}: nothing is immersed at draft {draft:g} m")
-    area, x_f, i_t, i_l = geom.waterplane(draft)
+    area, x_f, i_t, i_l = geom.waterplane(draft, trim, x_mid) if trim else geom.waterplane(draft)
     kb = float(imm.centre[2])
     bm, bm_l = i_t / imm.volume, i_l / imm.volume
     loll = None
@@ -63,7 +71,7 @@ def hydrostatics(offsets: HullOffsets, kg: float, draft: float | None = None, di
         "volume": imm.volume, "displacement": imm.volume * density, "draft": float(draft),
         "kb": kb, "bm": bm, "gm": kb + bm - kg, "bm_l": bm_l, "gm_l": kb + bm_l - kg,
         "lcb": float(imm.centre[0]), "lcf": float(x_f), "waterplane_area": float(area), "i_t": float(i_t),
-        "i_l": float(i_l), "kg": kg, "density": density, "angle_of_loll": loll,
+        "i_l": float(i_l), "kg": kg, "density": density, "angle_of_loll": loll, "trim": trim,
     }
 
 
@@ -140,15 +148,18 @@ def _balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
 
 
 def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = None, displacement: float | None = None,
-             density: float = SEA_WATER, free_trim: bool = False, wave: "WaveProfile | None" = None) -> xr.Dataset:
+             density: float = SEA_WATER, free_trim: bool = False, wave: "WaveProfile | None" = None,
+             trim: float = 0.0) -> xr.Dataset:
     """Righting arm GZ [m] against heel, the ship balanced in sinkage (and trim if ``free_trim``),
     in calm water or on a ``wave`` (then trim is always balanced: the ship sits on the wave).
 
     GZ = (horizontal position of G) - (that of B) across the heeled ship, positive when righting.
     A heel at which no balance is found is NaN with its reason in attrs (a recorded outcome).
     """
-    base = hydrostatics(offsets, kg, draft, displacement, density)
+    base = hydrostatics(offsets, kg, draft, displacement, density, trim)
     geom = geometry(offsets)
+    if trim and (free_trim or wave is not None):
+        raise ShiprollInputError("a given trim and a balanced trim (--free-trim or a wave) exclude each other")
     if wave is not None and geom.x is None:
         raise ShiprollInputError(f"{geom.name}: waves need the offsets path (the mesh path is calm water only)")
     volume = base["volume"]
@@ -160,17 +171,23 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
     problems = []
     guess = [base["draft"], 0.0]
     free_trim = free_trim or wave is not None
+    x_fix = geom.x[0] + geom.length / 2 if trim else lcg
     for i, h in enumerate(heels):
         phi = math.radians(h)
         try:
-            d, trim = _balance(geom, volume, phi, lcg, kg, free_trim, guess, wave)
+            if trim:
+                d = brentq(lambda dd: geom.immersion(dd, phi, trim, x_fix).volume - volume,
+                           -3 * geom.depth - geom.length, 3 * geom.depth + geom.length, xtol=1e-12)
+                th = trim
+            else:
+                d, th = _balance(geom, volume, phi, lcg, kg, free_trim, guess, wave)
         except (ValueError, FloatingPointError) as exc:
             problems.append(f"{h:g} deg: {exc}")
             continue
-        guess = [d, trim]
-        imm = geom.immersion(_levels(geom, d, wave), phi, trim, lcg)
+        guess = [d, th]
+        imm = geom.immersion(_levels(geom, d, wave), phi, th, x_fix if trim else lcg)
         arm = (np.array([lcg, 0.0, kg]) - imm.centre) @ transverse_direction(phi)
-        gz[i], level[i], trims[i] = arm, d, trim
+        gz[i], level[i], trims[i] = arm, d, th
     ds = xr.Dataset(
         {"gz": ("heel", gz, {"long_name": "righting arm GZ", "units": "m"}),
          "water_level": ("heel", level, {"long_name": "water surface height above the baseline at LCG (sinkage balance)", "units": "m"}),
