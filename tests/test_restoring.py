@@ -74,6 +74,13 @@ def test_froude_krylov_heave_force_matches_the_long_wave_integral():
     y_wl = np.array([hull.half_breadth(i, 6.25) for i in range(x.size)])
     expected = 1025 * GRAVITY * a * abs(np.trapezoid(2 * y_wl * np.exp(-1j * k * x), x))
     assert float(ds.Z_1_wave_amp1) == pytest.approx(expected, rel=0.02)
+    from shiproll.studies.coefficients import froude_krylov_excitation
+
+    fk = froude_krylov_excitation(r, lam)
+    assert fk["heave_amplitude"] == pytest.approx(expected / a, rel=0.01)
+    # pitch: rho g A |integral of 2 y_WL (x - x_G) e^{-ikx} dx| about G (bow-down sense)
+    pitch = 1025 * GRAVITY * abs(np.trapezoid(2 * y_wl * x * np.exp(-1j * k * x), x))
+    assert fk["pitch_amplitude"] == pytest.approx(pitch, rel=0.02)
 
 
 def test_cubic_model_degrades_with_range_and_toml_output(box):

@@ -817,6 +817,7 @@ def hull_coefficients(file, preset, draft, displacement, kg, density, trim_deg, 
         coefficients_toml,
         fit_restoring,
         floating_hull,
+        froude_krylov_excitation,
         model_against_exact,
         validity_table,
     )
@@ -848,6 +849,8 @@ def hull_coefficients(file, preset, draft, displacement, kg, density, trim_deg, 
     summary = {k: float(v) for k, v in ds.data_vars.items()}
     summary["validity_by_roll_range_deg"] = {f"{r:g}": {f: float(table[f"max_error_{f}"].sel(roll_range=r)) for f in ("Z", "K", "M")}
                                              for r in table["roll_range"].values}
+    if wave_length is not None:
+        summary["froude_krylov_per_unit_amplitude"] = froude_krylov_excitation(restoring, wave_length)
     summary["out"] = str(out) if out else None
     _emit(summary, as_json)
 

@@ -219,3 +219,21 @@ def read_coefficients(path) -> dict:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise ShiprollInputError(f"{Path(path)} [calm]: {key}: expected a finite number, received {value!r}")
     return {"calm": {k: float(v) for k, v in calm.items()}, "wave": dict(data.get("wave", {})), "fit": dict(data.get("fit", {}))}
+
+
+def froude_krylov_excitation(restoring: HydrostaticRestoring, wave_length: float, amplitude: float = 0.01,
+                             phases: int = 32) -> dict:
+    """Linear Froude-Krylov heave force and pitch moment per unit wave amplitude [N/m, N m/m].
+
+    The exact restoring at z = phi = theta = 0 over a wave passage, at a small ``amplitude``, has
+    the first harmonic F1 cos(chi - phase); returned as amplitude and phase (chi = 0: crest at G).
+    """
+    chi = np.linspace(0.0, 2 * math.pi, phases, endpoint=False)
+    forces = restoring.forces_many(np.column_stack([np.zeros((phases, 3)), chi]), wave_length, amplitude)
+    out = {}
+    for j, name in ((0, "heave"), (2, "pitch")):
+        c = 2 * np.mean(forces[:, j] * np.cos(chi))
+        s = 2 * np.mean(forces[:, j] * np.sin(chi))
+        out[f"{name}_amplitude"] = float(math.hypot(c, s) / amplitude)
+        out[f"{name}_phase"] = float(math.atan2(s, c))
+    return out
