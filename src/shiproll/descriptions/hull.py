@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shiproll.descriptions._checks import exactly_one, no_unknown_keys, number
 from shiproll.errors import ShiprollInputError
 
 
@@ -189,8 +190,6 @@ class HullLoading:
 
 def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loader) -> HullLoading:
     """A [hull] table: ``offsets`` (CSV path) or ``preset``; ``draft`` or ``displacement``; ``kg``."""
-    from shiproll.descriptions._checks import exactly_one, no_unknown_keys, number
-
     no_unknown_keys(m, HULL_KEYS, source)
     which = exactly_one(m, ("offsets", "preset"), source)
     if not isinstance(m[which], str):

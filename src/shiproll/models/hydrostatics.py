@@ -85,7 +85,8 @@ class HullGeometry:
         self.bottom = float(min(z[0] for z, _ in offsets.sections))
         self.length = offsets.length
 
-    def _sections(self, levels, heel):
+    def section_properties(self, levels, heel):
+        """Immersed area, centroid y and z of every section below its level (in the heeled section plane)."""
         if self.compiled:
             from shiproll.models._hull_kernel import clipped_sections
 
@@ -104,7 +105,7 @@ class HullGeometry:
         + (x - x_ref) tan(theta) (trim theta bow down positive, small-angle consistent).
         """
         levels = np.broadcast_to(np.asarray(level, dtype=float), self.x.shape)
-        area, cy, cz = self._sections(levels / np.cos(trim) + (self.x - x_ref) * np.tan(trim), heel)
+        area, cy, cz = self.section_properties(levels / np.cos(trim) + (self.x - x_ref) * np.tan(trim), heel)
         volume = float(np.trapezoid(area, self.x))
         if volume <= 0:
             return Immersion(0.0, np.zeros(3))

@@ -115,7 +115,7 @@ class WaveProfile:
 def smith_factors(offsets: HullOffsets, draft: float, wave_length: float) -> tuple:
     """exp(-k d_i) per station, d_i = draft - (height of the section's centroid at the calm draft)."""
     geom = HullGeometry(offsets)
-    _, _, cz = geom._sections(np.full(geom.x.shape, float(draft)), 0.0)
+    _, _, cz = geom.section_properties(np.full(geom.x.shape, float(draft)), 0.0)
     depth = np.clip(draft - cz, 0.0, None)
     return tuple(np.exp(-2 * math.pi / wave_length * depth))
 
