@@ -1,0 +1,33 @@
+"""The ``shiproll`` command line: parse, call one study, write. No physics here.
+
+User errors print one line on stderr and exit with code 2; ``--json`` puts a machine-readable
+summary, and nothing else, on stdout; progress bars go to stderr. One module per domain registers
+its commands on the group in ``_common``.
+"""
+
+import click
+
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.cli import general, hull, mathieu, model_tests, roll, tank  # noqa: F401  (register commands)
+from shiproll.interfaces.cli._common import cli
+
+__all__ = ["cli", "main"]
+
+
+def main(argv=None):
+    """Entry point: one-line errors with exit code 2, no tracebacks for user mistakes."""
+    try:
+        cli.main(args=argv, prog_name="shiproll", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return exc.exit_code
+    except click.exceptions.Abort:
+        click.echo("shiproll: aborted", err=True)
+        return 1
+    except click.ClickException as exc:
+        context = f" ({exc.ctx.command_path})" if getattr(exc, "ctx", None) else ""
+        click.echo(f"shiproll: error{context}: {exc.format_message()}", err=True)
+        return 2
+    except ShiprollInputError as exc:
+        click.echo(f"shiproll: error: {exc}", err=True)
+        return 2
+    return 0

@@ -1,0 +1,127 @@
+"""Shared pieces of the ``shiproll`` command line: the top group, argument checks, common
+options, output helpers and the progress bar. No physics here."""
+
+import math
+import sys
+from pathlib import Path
+
+import click
+
+from shiproll import __version__
+from shiproll.descriptions.files import load_study
+from shiproll.descriptions.presets import preset_path
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.jsonout import to_json
+
+FLOAT = click.FLOAT
+
+
+def check_out_path(path):
+    from shiproll.interfaces.output import check_out_path as check
+
+    return check(path)
+
+
+def write_result(ds, path, figure_name=None):
+    """Write by suffix; ``figure_name`` names the drawing in ``shiproll.interfaces.figures``."""
+    from shiproll.interfaces import figures
+    from shiproll.interfaces.output import write_result as write
+
+    return write(ds, path, getattr(figures, figure_name) if figure_name else None)
+
+
+def _emit(summary: dict, as_json: bool, text_lines=None):
+    if as_json:
+        click.echo(to_json(summary))
+    else:
+        for line in text_lines if text_lines is not None else (f"{k}: {v}" for k, v in summary.items()):
+            click.echo(line)
+
+
+def _study_file(file, preset):
+    if (file is None) == (preset is None):
+        raise ShiprollInputError(
+            f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}"
+        )
+    return load_study(file if file is not None else preset_path(preset))
+
+
+def _positive(value, flag):
+    if value is None:
+        return None
+    if not math.isfinite(value) or value <= 0:
+        raise ShiprollInputError(f"{flag}: expected a number > 0, received {value!r}")
+    return value
+
+
+def _nonnegative(value, flag):
+    if not math.isfinite(value) or value < 0:
+        raise ShiprollInputError(f"{flag}: expected a number >= 0, received {value!r}")
+    return value
+
+
+def _finite(value, flag):
+    if not math.isfinite(value):
+        raise ShiprollInputError(f"{flag}: expected a finite number, received {value!r}")
+    return value
+
+
+def _frequencies(spec, flag="--frequencies"):
+    """'start:stop:count' [rad/s] -> array."""
+    import numpy as np
+
+    try:
+        start, stop, count = spec.split(":")
+        start, stop, count = float(start), float(stop), int(count)
+    except ValueError:
+        raise ShiprollInputError(f"{flag}: expected START:STOP:COUNT in rad/s, received {spec!r}") from None
+    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop and count >= 2):
+        raise ShiprollInputError(f"{flag}: expected 0 < START < STOP and COUNT >= 2, received {spec!r}")
+    return np.linspace(start, stop, count)
+
+
+file_argument = click.argument("file", required=False, type=click.Path(path_type=Path))
+preset_option = click.option("--preset", help="Use a bundled input file instead of FILE (e.g. 'trawler').")
+json_option = click.option("--json", "as_json", is_flag=True, help="Print a JSON summary (and nothing else) on stdout.")
+
+
+def out_option(kinds=".nc, .csv or .png"):
+    return click.option("--out", type=click.Path(path_type=Path), help=f"Write the result to this file ({kinds}).")
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="shiproll")
+def cli():
+    """shiproll: roll stability of ships in waves.
+
+    Mathieu/Floquet stability charts and thresholds of parametric roll, nonlinear roll and the
+    stability of its steady response, linear stability of the equations of motion; U-tube
+    anti-roll tanks and the analysis of their decay and forced-oscillation tests; hull
+    hydrostatics, GZ and GM on waves, restoring coefficients. SI units and radians inside;
+    degrees and knots only where a flag or key says so.
+    """
+
+
+def _progress_factory():
+    """A context-manager factory giving a progress(done, total) callback drawn on stderr."""
+
+    class _Bar:
+        def __init__(self, label="working"):
+            self.label, self.bar, self.done = label, None, 0
+
+        def __enter__(self):
+            return self
+
+        def __call__(self, done, total):
+            if self.bar is None:
+                self.bar = click.progressbar(length=total, label=self.label, file=sys.stderr)
+                self.bar.__enter__()
+            self.bar.update(done - self.done)
+            self.done = done
+
+        def __exit__(self, *exc):
+            if self.bar is not None:
+                self.bar.__exit__(*exc)
+            self.bar, self.done = None, 0
+
+    return _Bar

@@ -1,0 +1,86 @@
+"""CLI: the demo, the encounter frequency and linear stability (seed 002 eqs. 3-6)."""
+
+import math
+from pathlib import Path
+
+import click
+
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.cli._common import (
+    FLOAT,
+    check_out_path,
+    write_result,
+    _emit,
+    _study_file,
+    _positive,
+    _nonnegative,
+    _finite,
+    file_argument,
+    preset_option,
+    json_option,
+    out_option,
+    cli,
+    _progress_factory,
+)
+
+
+@cli.command()
+@click.option("--out", "out_dir", type=click.Path(path_type=Path), default=Path("shiproll-demo"), show_default=True,
+              help="Folder for the figures and data.")
+@click.option("--quick", is_flag=True, help="Coarser grids (for a fast look).")
+def demo(out_dir, quick):
+    """Run the main studies on the bundled trawler-like ship and write figures and data."""
+    from shiproll.interfaces.demo import run_demo
+
+    written = run_demo(out_dir, quick=quick, progress=_progress_factory())
+    click.echo(f"shiproll demo wrote {len(written)} files into {out_dir}/:")
+    for path, what in written:
+        click.echo(f"  {path.name:34s} {what}")
+
+
+@cli.command()
+@click.option("--wave-frequency", type=FLOAT, help="Absolute wave frequency omega [rad/s].")
+@click.option("--wave-period", type=FLOAT, help="Wave period [s].")
+@click.option("--speed", type=FLOAT, default=0.0, show_default=True, help="Ship speed U [m/s].")
+@click.option("--speed-kn", type=FLOAT, help="Ship speed [kn] (instead of --speed).")
+@click.option("--heading-deg", type=FLOAT, default=180.0, show_default=True,
+              help="Wave heading chi [deg]: 180 head seas, 90 beam seas, 0 following seas.")
+@json_option
+def encounter(wave_frequency, wave_period, speed, speed_kn, heading_deg, as_json):
+    """Encounter frequency omega_e = omega - omega^2 U cos(chi) / g (seed 002 section 2.1)."""
+    from shiproll.descriptions.files import KNOT
+    from shiproll.descriptions.waves import RegularWave
+
+    if (wave_frequency is None) == (wave_period is None):
+        raise ShiprollInputError("give exactly one of --wave-frequency, --wave-period")
+    omega = _positive(wave_frequency, "--wave-frequency") if wave_period is None else 2 * math.pi / _positive(wave_period, "--wave-period")
+    u = _nonnegative(speed_kn * KNOT, "--speed-kn") if speed_kn is not None else _nonnegative(speed, "--speed")
+    wave = RegularWave(frequency=omega, heading=math.radians(_finite(heading_deg, "--heading-deg")), speed=u)
+    _emit({"wave_frequency": omega, "speed": u, "heading_deg": heading_deg, "encounter_frequency": wave.encounter_frequency,
+           "wave_length": wave.length}, as_json)
+
+
+@cli.command()
+@file_argument
+@preset_option
+@json_option
+@out_option(".nc or .csv")
+def linear(file, preset, as_json, out):
+    """Linear stability of A q'' + B q' + C q = 0 from a [linear] section (seed 002 eqs. 3-6).
+
+    Eigenvalues of the first-order form and the Routh-Hurwitz criterion, which must agree, and
+    for the sway-roll-yaw set the criteria printed in the seed (eqs. 4, 5, 6).
+    """
+    from shiproll.studies.linear_stability import linear_stability
+
+    study = _study_file(file, preset)
+    out = check_out_path(out) if out else None
+    ds = linear_stability(study.require("linear"))
+    if out:
+        write_result(ds, out)
+    keys = ("stable_eigenvalues", "stable_routh_hurwitz", "neutral_dofs", "directional_eq4", "stable_directional_eq4",
+            "roll_K_phi_eq5", "stable_roll_eq5", "combined_eq6", "stable_combined_eq6")
+    summary = {k: ds.attrs[k] for k in keys if k in ds.attrs}
+    summary["eigenvalues"] = [[float(r), float(i)] for r, i in zip(ds.eigenvalue_real.values, ds.eigenvalue_imag.values)]
+    summary["damping_ratios"] = ds.damping_ratio.values.tolist()
+    _emit(summary, as_json)

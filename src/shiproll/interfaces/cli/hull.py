@@ -1,0 +1,310 @@
+"""CLI: hull hydrostatics, GZ and GM on waves, restoring and radiation coefficients."""
+
+import math
+from pathlib import Path
+
+import click
+
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.cli._common import (
+    FLOAT,
+    check_out_path,
+    write_result,
+    _emit,
+    _positive,
+    _nonnegative,
+    _finite,
+    _frequencies,
+    json_option,
+    out_option,
+    cli,
+)
+
+
+@cli.group()
+def hull():
+    """Hull form to restoring: hydrostatics, GZ and GM in calm water and on waves, restoring coefficients."""
+
+
+def _hull_input(file, preset):
+    """Offsets from a CSV or a [hull] TOML file (whose loading then fills the missing flags), or a preset."""
+    from shiproll.descriptions.hull import hull_loading_from_mapping, read_offsets
+    from shiproll.descriptions.presets import hull_preset
+
+    if (file is None) == (preset is None):
+        raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
+    if preset:
+        return hull_preset(preset), None
+    if Path(file).suffix.lower() in (".stl", ".obj", ".ply", ".off"):
+        from shiproll.models.mesh_hydrostatics import MeshGeometry
+
+        return MeshGeometry.from_file(file), None
+    if Path(file).suffix.lower() == ".toml":
+        from shiproll.descriptions.files import read_toml
+
+        data = read_toml(file)
+        if "hull" not in data:
+            raise ShiprollInputError(f"{file}: missing section [hull]")
+        loading = hull_loading_from_mapping(data["hull"], f"{file} [hull]", Path(file).parent, hull_preset)
+        return loading.offsets, loading
+    return read_offsets(file), None
+
+
+def _loaded_hull(file, preset, draft, displacement, kg, trim_deg=None):
+    """Offsets and loading: flags first, then the file's [hull] loading. Returns the trim [rad] too
+    when ``trim_deg`` is passed (``False`` to leave it out)."""
+    offsets, loading = _hull_input(file, preset)
+    if trim_deg is False and loading is not None and loading.trim:
+        raise ShiprollInputError(f"{file}: trim_deg: this command works at an even keel, received "
+                                 f"{math.degrees(loading.trim):g} deg")
+    if trim_deg is not False:
+        trim = math.radians(_finite(trim_deg, "--trim-deg")) if trim_deg is not None else (loading.trim if loading else 0.0)
+    if loading is not None and draft is None and displacement is None:
+        draft, displacement = loading.draft, loading.displacement
+    if kg is None:
+        if loading is None:
+            raise ShiprollInputError("--kg: the height of G above the baseline [m] is needed")
+        kg = loading.kg
+    if trim_deg is not False:
+        return offsets, draft, displacement, _finite(kg, "--kg"), trim
+    return offsets, draft, displacement, _finite(kg, "--kg")
+
+
+hull_options = [
+    click.argument("file", required=False, type=click.Path(path_type=Path)),
+    click.option("--preset", help="A bundled hull: box, wigley, trawler (its loading: the trawler-hull file)."),
+    click.option("--draft", type=FLOAT, help="Draft [m] (or give --displacement)."),
+    click.option("--displacement", type=FLOAT, help="Mass displacement [kg] (or give --draft)."),
+    click.option("--kg", type=FLOAT, help="Height of G above the baseline [m] (default: the [hull] file's)."),
+    click.option("--density", type=FLOAT, default=1025.0, show_default=True, help="Water density [kg/m^3]."),
+    click.option("--trim-deg", type=FLOAT, help="Static trim [deg, bow down] (default: the [hull] file's, else 0)."),
+]
+
+
+def _with_hull_options(fn):
+    for option in reversed(hull_options):
+        fn = option(fn)
+    return fn
+
+
+@hull.command("info")
+@_with_hull_options
+@json_option
+def hull_info(file, preset, draft, displacement, kg, density, trim_deg, as_json):
+    """Calm-water hydrostatics: volume, KB, BM, GM, waterplane area and centres.
+
+    FILE is an offsets CSV with a header x,z,y (station from the aft perpendicular, height above
+    the baseline, half-breadth; each section bottom to top), a [hull] TOML file, or a closed
+    triangulated mesh (.stl, .obj, .ply; needs the 'mesh' extra) in the same axes.
+    """
+    from shiproll.studies.hull import hydrostatics
+
+    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, trim_deg)
+    _positive(density, "--density")
+    _emit(hydrostatics(offsets, kg, draft, displacement, density, trim), as_json)
+
+
+@hull.command("gz")
+@_with_hull_options
+@click.option("--angles", default="0:80:1", show_default=True, help="Heel angles START:STOP:STEP [deg].")
+@click.option("--free-trim", is_flag=True, help="Balance trim as well as sinkage at each heel.")
+@click.option("--wave-length", type=FLOAT, help="On a regular wave of this length [m] (heave and pitch balanced).")
+@click.option("--wave-height", type=FLOAT, help="Crest-to-trough wave height [m] (with --wave-length).")
+@click.option("--crest-x", type=FLOAT, help="Crest position from the aft perpendicular [m]; default amidships.")
+@json_option
+@out_option()
+def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, free_trim, wave_length, wave_height, crest_x,
+            as_json, out):
+    """GZ curve to large heel, sinkage (and trim) balanced at each angle; in calm water or on a wave."""
+    import numpy as np
+
+    from shiproll.studies.hull import gz_curve
+
+    try:
+        start, stop, step = (float(v) for v in angles.split(":"))
+    except ValueError:
+        raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
+    if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
+        raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
+    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, trim_deg)
+    out = check_out_path(out) if out else None
+    wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
+    ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement,
+                  _positive(density, "--density"), free_trim, wave, trim)
+    if out:
+        write_result(ds, out, "gz_curve")
+    _emit({"heel_deg": ds["heel"].values.tolist(), "gz": ds["gz"].values.tolist(), "gm": ds.attrs["gm"],
+           "angle_of_vanishing_stability": ds.attrs["angle_of_vanishing_stability"], "max_gz": ds.attrs["max_gz"],
+           "heel_at_max_gz": ds.attrs["heel_at_max_gz"], "problems": ds.attrs["problems"],
+           "out": str(out) if out else None}, as_json)
+
+
+def _no_trim(trim_deg, command):
+    if trim_deg not in (None, 0.0):
+        raise ShiprollInputError(f"--trim-deg: 'hull {command}' works at the loading's even keel (heave and pitch "
+                                 f"are its own variables); received {trim_deg}")
+
+
+def _wave_profile(offsets, wave_length, wave_height, crest_x):
+    from shiproll.studies.hull import WaveProfile
+
+    if wave_length is None and wave_height is None:
+        return None
+    if wave_length is None or wave_height is None:
+        raise ShiprollInputError("give both --wave-length and --wave-height, or neither")
+    if not hasattr(offsets, "stations"):
+        raise ShiprollInputError("waves need the offsets path (the mesh path is calm water only)")
+    crest = offsets.stations[0] + offsets.length / 2 if crest_x is None else _finite(crest_x, "--crest-x")
+    return WaveProfile(_positive(wave_length, "--wave-length"), _nonnegative(wave_height, "--wave-height"), crest)
+
+
+@hull.command("gm-wave")
+@_with_hull_options
+@click.option("--wave-length", type=FLOAT, required=True, help="Wave length [m].")
+@click.option("--wave-height", type=FLOAT, required=True, help="Crest-to-trough height [m].")
+@click.option("--positions", type=int, default=24, show_default=True, help="Crest positions over one wave length.")
+@click.option("--smith", is_flag=True, help="Apply the simplified Smith correction (pressure decay with depth).")
+@json_option
+@out_option()
+def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_length, wave_height, positions, smith, as_json, out):
+    """GM along a wave passage (heave and pitch balanced at each crest position): dGM for the Mathieu studies."""
+    from shiproll.studies.hull import gm_along_wave
+
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+    _no_trim(trim_deg, "gm-wave")
+    out = check_out_path(out) if out else None
+    if positions < 2:
+        raise ShiprollInputError(f"--positions: expected at least 2, received {positions}")
+    ds = gm_along_wave(offsets, kg, _positive(wave_length, "--wave-length"),
+                       _nonnegative(wave_height, "--wave-height"), positions, draft, displacement, _positive(density, "--density"),
+                       smith)
+    if out:
+        write_result(ds, out, "gm_along_wave")
+    _emit({k: ds.attrs[k] for k in ("gm_calm", "gm_mean", "gm_max", "gm_min", "delta_gm")} |
+          {"crest_x": ds["crest_x"].values.tolist(), "gm": ds["gm"].values.tolist(), "out": str(out) if out else None}, as_json)
+
+
+@hull.command("mesh")
+@click.argument("file", required=False, type=click.Path(path_type=Path))
+@click.option("--preset", help="A bundled hull: box, wigley, trawler.")
+@click.option("--girth-points", type=int, default=48, show_default=True, help="Points per half-section.")
+@click.option("--out", type=click.Path(path_type=Path), required=True, help="The mesh file to write (.stl).")
+def hull_mesh(file, preset, girth_points, out):
+    """Write the closed triangulated surface of an offsets hull (STL), e.g. for the mesh path or BEM."""
+    from shiproll.descriptions.hull import mesh_from_offsets
+    from shiproll.models.mesh_hydrostatics import MeshGeometry
+
+    if Path(out).suffix.lower() != ".stl":
+        raise ShiprollInputError(f"--out: expected a .stl file, received {str(out)!r}")
+    offsets, _ = _hull_input(file, preset)
+    if not hasattr(offsets, "sections"):
+        raise ShiprollInputError("hull mesh needs offsets (CSV, [hull] TOML or preset), not a mesh")
+    geom = MeshGeometry(*mesh_from_offsets(offsets, girth_points), name=offsets.name)
+    geom.mesh.export(out)
+    click.echo(f"wrote {out}: {len(geom.mesh.faces)} triangles, volume {geom.mesh.volume:.4g} m^3")
+
+
+@hull.command("hydrodynamics")
+@_with_hull_options
+@click.option("--frequencies", default="0.3:2.5:23", show_default=True, help="START:STOP:COUNT [rad/s].")
+@click.option("--panel-size", type=FLOAT, default=0.7, show_default=True, help="Largest panel length [m].")
+@click.option("--cache", "cache_dir", type=click.Path(path_type=Path), help="Cache folder (default $SHIPROLL_CACHE or ~/.cache/shiproll).")
+@click.option("--precomputed", is_flag=True, help="Show the bundled trawler-like ship's values (no BEM run).")
+@click.option("--table", "table_file", type=click.Path(path_type=Path), help="A TOML file with a user's [hydrodynamics] table.")
+@click.option("--at", "at_frequency", type=FLOAT, help="Print the coefficients interpolated at this frequency [rad/s].")
+@json_option
+@click.option("--out", type=click.Path(path_type=Path), help="Write the table (.nc or .csv).")
+def hull_hydrodynamics(file, preset, draft, displacement, kg, density, trim_deg, frequencies, panel_size, cache_dir, precomputed,
+                       table_file, at_frequency, as_json, out):
+    """Added mass and radiation damping in heave, roll and pitch: a user's table (--table), the
+    bundled trawler values (--precomputed), or computed by Capytaine's BEM (extra 'bem')."""
+    from shiproll.studies.hydrodynamics import (
+        capytaine_coefficients,
+        coefficients_at,
+        precomputed_trawler,
+        user_coefficients,
+    )
+
+    out = check_out_path(out) if out else None
+    if precomputed and table_file:
+        raise ShiprollInputError("give at most one of --precomputed, --table")
+    if table_file is not None:
+        from shiproll.descriptions.files import read_toml
+
+        data = read_toml(table_file)
+        if "hydrodynamics" not in data:
+            raise ShiprollInputError(f"{table_file}: missing section [hydrodynamics]")
+        ds = user_coefficients(data["hydrodynamics"], f"{table_file} [hydrodynamics]")
+    elif precomputed:
+        ds = precomputed_trawler()
+    else:
+        offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+        _no_trim(trim_deg, "hydrodynamics")
+        if not hasattr(offsets, "sections"):
+            raise ShiprollInputError("hydrodynamics needs offsets (CSV, [hull] TOML or preset)")
+        ds = capytaine_coefficients(offsets, kg, _frequencies(frequencies), draft, displacement,
+                                    _positive(density, "--density"), _positive(panel_size, "--panel-size"), cache_dir)
+    if out:
+        write_result(ds, out)
+    summary = {"source": ds.attrs.get("source"), "frequencies": ds["frequency"].values.tolist(), "out": str(out) if out else None}
+    w = _positive(at_frequency, "--at") if at_frequency is not None else float(ds["frequency"].values[len(ds["frequency"]) // 2])
+    summary["at_frequency"] = w
+    summary["coefficients"] = coefficients_at(ds, w)
+    _emit(summary, as_json)
+
+
+@hull.command("coefficients")
+@_with_hull_options
+@click.option("--wave-length", type=FLOAT, help="Wave length [m] for the wave-passage terms.")
+@click.option("--wave-amplitude", type=FLOAT, default=0.0, show_default=True, help="Wave amplitude A_w [m].")
+@click.option("--heave-range", type=FLOAT, default=0.3, show_default=True, help="|z| range of the fit [m].")
+@click.option("--roll-range-deg", type=FLOAT, default=30.0, show_default=True, help="|phi| range of the fit [deg].")
+@click.option("--pitch-range-deg", type=FLOAT, default=2.0, show_default=True, help="|theta| range of the fit [deg].")
+@json_option
+@click.option("--out", type=click.Path(path_type=Path), help="Write the coefficients as TOML (.toml) or NetCDF (.nc).")
+@click.option("--plot", type=click.Path(path_type=Path), help="PNG of the exact restoring against the cubic model.")
+def hull_coefficients(file, preset, draft, displacement, kg, density, trim_deg, wave_length, wave_amplitude, heave_range,
+                      roll_range_deg, pitch_range_deg, as_json, out, plot):
+    """Third-order heave/roll/pitch restoring coefficients and wave-passage terms, fitted to the exact
+    hydrostatic restoring of the hull (PHYSICS.md section 7), with the fit error and its growth with roll range."""
+    from shiproll.models.restoring import HydrostaticRestoring
+    from shiproll.studies.coefficients import (
+        coefficients_toml,
+        fit_restoring,
+        floating_hull,
+        froude_krylov_excitation,
+        model_against_exact,
+        validity_table,
+    )
+
+    if out is not None and Path(out).suffix.lower() not in (".toml", ".nc"):
+        raise ShiprollInputError(f"--out: expected a .toml or .nc file, received {str(out)!r}")
+    if plot is not None and Path(plot).suffix.lower() != ".png":
+        raise ShiprollInputError(f"--plot: expected a .png file, received {str(plot)!r}")
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+    _no_trim(trim_deg, "coefficients")
+    if (wave_amplitude > 0) != (wave_length is not None):
+        raise ShiprollInputError("give --wave-length with a --wave-amplitude > 0, or neither")
+    restoring = HydrostaticRestoring(floating_hull(offsets, kg, draft, displacement, _positive(density, "--density")))
+    ranges = (_positive(heave_range, "--heave-range"), math.radians(_positive(roll_range_deg, "--roll-range-deg")),
+              math.radians(_positive(pitch_range_deg, "--pitch-range-deg")))
+    ds = fit_restoring(restoring, *ranges, wave_length=wave_length, amplitude=_nonnegative(wave_amplitude, "--wave-amplitude"))
+    table = validity_table(restoring, ranges[0], ranges[2])
+    if plot is not None:
+        from shiproll.interfaces import figures
+
+        figures.restoring_fit(model_against_exact(restoring, ds, *ranges), plot)
+    if out is not None:
+        if Path(out).suffix.lower() == ".toml":
+            Path(out).write_text(coefficients_toml(ds))
+        else:
+            from shiproll.interfaces.output import write_netcdf
+
+            write_netcdf(ds, out)
+    summary = {k: float(v) for k, v in ds.data_vars.items()}
+    summary["validity_by_roll_range_deg"] = {f"{r:g}": {f: float(table[f"max_error_{f}"].sel(roll_range=r)) for f in ("Z", "K", "M")}
+                                             for r in table["roll_range"].values}
+    if wave_length is not None:
+        summary["froude_krylov_per_unit_amplitude"] = froude_krylov_excitation(restoring, wave_length)
+    summary["out"] = str(out) if out else None
+    _emit(summary, as_json)

@@ -1,0 +1,103 @@
+"""CLI: parametric roll, Mathieu charts, thresholds and unstable bands (seed 002 section 4)."""
+
+import click
+
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.cli._common import (
+    FLOAT,
+    check_out_path,
+    write_result,
+    _emit,
+    _study_file,
+    _positive,
+    _nonnegative,
+    file_argument,
+    preset_option,
+    json_option,
+    out_option,
+    cli,
+    _progress_factory,
+)
+
+
+@cli.group()
+def mathieu():
+    """Parametric roll: Mathieu charts, thresholds and unstable bands (seed 002 section 4)."""
+
+
+@mathieu.command("params")
+@file_argument
+@preset_option
+@json_option
+def mathieu_params(file, preset, as_json):
+    """Mathieu parameters (sigma^2, eps, omega_4) of a ship in waves, eqs. 7-8c, and the verdict.
+
+    Reads [ship], [waves] (for the encounter frequency) and [parametric] (dGM).
+    """
+    from shiproll.studies.mathieu import ship_mathieu_point
+
+    study = _study_file(file, preset)
+    ship, waves, parametric = study.require("ship"), study.require("waves"), study.require("parametric")
+    _emit(ship_mathieu_point(ship, parametric.delta_gm, abs(waves.wave.encounter_frequency)), as_json)
+
+
+@mathieu.command("chart")
+@click.option("--damping-ratio", type=FLOAT, default=0.0, show_default=True, help="Roll damping ratio zeta.")
+@click.option("--axes", type=click.Choice(["canonical", "ship"]), default="canonical", show_default=True,
+              help="canonical: (sigma^2, eps) as seed 002 Fig. 3; ship: (omega_e/omega_4, dGM/GM).")
+@click.option("--resolution", type=int, default=400, show_default=True, help="Grid points per axis.")
+@json_option
+@out_option()
+def mathieu_chart(damping_ratio, axes, resolution, as_json, out):
+    """Ince-Strutt stability chart by Floquet theory (seed 002 Fig. 3)."""
+    from shiproll.studies.mathieu import ChartAxes, stability_chart
+
+    out = check_out_path(out) if out else None
+    _nonnegative(damping_ratio, "--damping-ratio")
+    grid = ChartAxes.default(axes, resolution)
+    with _progress_factory()("Floquet chart") as progress:
+        ds = stability_chart(grid, damping_ratio, progress=progress)
+    if out:
+        write_result(ds, out, "mathieu_chart")
+    unstable = float(ds["unstable"].mean(skipna=True))
+    _emit({"axes": axes, "damping_ratio": damping_ratio, "shape": list(ds["unstable"].shape),
+           "unstable_fraction": unstable, "out": str(out) if out else None}, as_json)
+
+
+@mathieu.command("threshold")
+@click.option("--frequency-ratio", type=FLOAT, required=True, help="omega_e / omega_4.")
+@click.option("--damping-ratio", type=FLOAT, default=0.0, show_default=True, help="Roll damping ratio zeta.")
+@click.option("--h-max", type=FLOAT, default=4.0, show_default=True, help="Largest dGM/GM searched.")
+@json_option
+def mathieu_threshold(frequency_ratio, damping_ratio, h_max, as_json):
+    """Smallest h = dGM/GM that makes roll unstable at a frequency ratio (null if none up to --h-max).
+
+    For phi'' + 2 zeta w4 phi' + w4^2 (1 + h cos w_e t) phi = 0.
+    """
+    from shiproll.studies.mathieu import critical_gm_ratio
+
+    _positive(frequency_ratio, "--frequency-ratio")
+    _nonnegative(damping_ratio, "--damping-ratio")
+    _positive(h_max, "--h-max")
+    h_c = critical_gm_ratio(frequency_ratio, damping_ratio, h_max)
+    _emit({"h_critical": h_c, "frequency_ratio": frequency_ratio, "damping_ratio": damping_ratio}, as_json)
+
+
+@mathieu.command("intervals")
+@click.option("--h", "gm_ratio", type=FLOAT, required=True, help="GM variation ratio h = dGM/GM.")
+@click.option("--damping-ratio", type=FLOAT, default=0.0, show_default=True, help="Roll damping ratio zeta.")
+@click.option("--min", "ratio_min", type=FLOAT, default=0.3, show_default=True, help="Smallest omega_e/omega_4.")
+@click.option("--max", "ratio_max", type=FLOAT, default=3.0, show_default=True, help="Largest omega_e/omega_4.")
+@json_option
+def mathieu_intervals(gm_ratio, damping_ratio, ratio_min, ratio_max, as_json):
+    """Bands of omega_e/omega_4 where roll is unstable, sorted."""
+    from shiproll.studies.mathieu import unstable_intervals
+
+    _nonnegative(gm_ratio, "--h")
+    _nonnegative(damping_ratio, "--damping-ratio")
+    _positive(ratio_min, "--min")
+    _positive(ratio_max, "--max")
+    if ratio_max <= ratio_min:
+        raise ShiprollInputError(f"--max: expected a value > --min ({ratio_min}), received {ratio_max}")
+    bands = unstable_intervals(gm_ratio, damping_ratio, ratio_min, ratio_max)
+    _emit({"intervals": [list(b) for b in bands], "h": gm_ratio, "damping_ratio": damping_ratio}, as_json)

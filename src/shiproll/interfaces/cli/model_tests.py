@@ -1,0 +1,141 @@
+"""CLI: decay and forced-oscillation test analysis, and validation against the CEHIPAR data."""
+
+import math
+from pathlib import Path
+
+import click
+
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.cli._common import (
+    FLOAT,
+    check_out_path,
+    write_result,
+    _emit,
+    _positive,
+    json_option,
+    out_option,
+    cli,
+)
+from shiproll.interfaces.cli.tank import _tank_input
+
+
+angle_unit_option = click.option("--angle-unit", type=click.Choice(["deg", "rad"]), default="deg", show_default=True,
+                                 help="Unit of the angle columns of the CSV.")
+
+
+@cli.command(short_help="Free-decay analysis of a tank or roll record (seed 001, Fig. 6).")
+@click.argument("file", type=click.Path(path_type=Path))
+@angle_unit_option
+@click.option("--amplitude", type=FLOAT, help="Amplitude for the equivalent damping, in --angle-unit (default: the first).")
+@click.option("--cubic", is_flag=True, help="Fit a cubic damping term as well.")
+@click.option("--no-ode-fit", is_flag=True, help="Skip the second method (direct least-squares fit of the ODE).")
+@json_option
+@click.option("--plot", type=click.Path(path_type=Path), help="Write a PNG of the record and the decrement fit.")
+def decay(file, angle_unit, amplitude, cubic, no_ode_fit, as_json, plot):
+    """Free-decay analysis of a tank or roll record (seed 001 eqs. 13-17, Fig. 6).
+
+    FILE is a CSV with a header and columns 'time' [s] and 'angle'. Prints the natural
+    frequency, p1 [1/s], p2 [1/rad] of x'' + p1 x' + p2 x'|x'| + w^2 x = 0, the equivalent linear
+    damping ratio and standard errors, and the direct ODE fit beside them.
+    """
+    from shiproll.descriptions.files import read_columns
+    from shiproll.studies.model_tests import analyse_decay
+
+    if plot is not None and Path(plot).suffix.lower() != ".png":
+        raise ShiprollInputError(f"--plot: expected a .png file, received {str(plot)!r}")
+    cols = read_columns(file, ("time", "angle"))
+    scale = 1.0 if angle_unit == "rad" else math.pi / 180
+    amp = None if amplitude is None else _positive(amplitude, "--amplitude") * scale
+    result = analyse_decay(cols["time"], cols["angle"] * scale, str(file), amp, cubic, not no_ode_fit)
+    if plot:
+        from shiproll.interfaces import figures
+
+        figures.decay_analysis(cols["time"], cols["angle"] * scale, result, angle_unit, plot)
+    _emit(result.summary(angle_unit), as_json)
+
+
+@cli.command(short_help="Forced-oscillation analysis: first harmonics, tables, fluid moment.")
+@click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
+@angle_unit_option
+@click.option("--empty", "empty_files", multiple=True, type=click.Path(path_type=Path),
+              help="Empty-tank records (repeatable), matched to FILES by frequency and amplitude.")
+@click.option("--tank-preset", help="Tank for the frozen-fluid part (with --empty).")
+@click.option("--tank", "tank_file", type=click.Path(path_type=Path), help="Study file with the [tank] (with --empty).")
+@json_option
+@out_option(".nc or .csv")
+def forced(files, angle_unit, empty_files, tank_preset, tank_file, as_json, out):
+    """Forced-oscillation analysis: first harmonics on whole periods (seed 001 Tables A.1-A.3).
+
+    Each FILE is a CSV with columns 'time' [s], 'motion' (imposed angle) and 'moment' [N m].
+    Prints frequency [rad/s], amplitude_ratio [N m/rad] and phase_deg (moment A sin(w t + alpha)
+    against motion phi0 sin(w t); a lag is negative). Several FILES make a table. With --empty and
+    a tank, the fluid moment = total - empty - frozen fluid (rigid-body fluid: m g z_G + I w^2).
+    """
+    from shiproll.descriptions.files import read_columns
+    from shiproll.studies.model_tests import analyse_forced, forced_table
+
+    scale = 1.0 if angle_unit == "rad" else math.pi / 180
+    out = check_out_path(out) if out else None
+
+    def analyse(path):
+        cols = read_columns(path, ("time", "motion", "moment"))
+        return {"file": str(path), **analyse_forced(cols["time"], cols["motion"] * scale, cols["moment"], str(path))}
+
+    records = [analyse(p) for p in files]
+    empties = [analyse(p) for p in empty_files]
+    utank = None
+    if empties:
+        if (tank_preset is None) == (tank_file is None):
+            raise ShiprollInputError("--empty needs exactly one of --tank-preset, --tank for the frozen-fluid part")
+        utank = _tank_input(tank_file, tank_preset)[0]
+    ds = forced_table(records, empties, utank)
+    if out:
+        write_result(ds, out)
+    if len(records) == 1 and not empties:
+        _emit(records[0], as_json)
+    else:
+        _emit({"records": [{k: ds[k].values[i].item() for k in ds.data_vars} for i in range(ds.sizes["record"])]}, as_json)
+
+
+@cli.command()
+@click.argument("case", type=click.Choice(["omae2011"]))
+@json_option
+@click.option("--out", "out_dir", type=click.Path(path_type=Path), help="Folder for the table (CSV, NetCDF) and the figure.")
+def validate(case, as_json, out_dir):
+    """Theory against published measurements: the CEHIPAR U-tank of seed 001 (Fig. 7, Tables A.1-A.3)."""
+    from shiproll.descriptions.presets import tank_preset
+    from shiproll.studies.model_tests import omae2011_tables, validate_tank
+
+    ds = validate_tank(tank_preset("omae2011"), omae2011_tables())
+    if out_dir is not None:
+        from shiproll.interfaces import figures
+        from shiproll.interfaces.output import write_csv, write_netcdf
+
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_netcdf(ds, out_dir / "omae2011_validation.nc")
+        write_csv(ds[["measured_fluid_rao", "measured_fluid_phase", "theory_fluid_rao", "theory_fluid_phase",
+                      "rao_error", "phase_error"]], out_dir / "omae2011_validation.csv")
+        figures.tank_validation(ds, out_dir / "omae2011_fig7.png")
+    summary = {
+        "measurements": ds.attrs["measurements"], "identical_tables": ds.attrs["identical_tables"],
+        "fitted_duct_height_above_roll_axis": ds.attrs["fitted_duct_height_above_roll_axis"],
+        "by_amplitude": {f"{a:g}": {"rms_rao_error": float(ds["rms_rao_error"].sel(amplitude=a)),
+                                    "max_rao_error": float(ds["max_rao_error"].sel(amplitude=a)),
+                                    "rms_phase_error_deg": float(ds["rms_phase_error"].sel(amplitude=a)),
+                                    "peak_ratio_measured_to_theory": float(ds["peak_ratio"].sel(amplitude=a))}
+                         for a in ds["amplitude"].values},
+    }
+    if as_json:
+        _emit(summary, True)
+        return
+    click.echo(f"{ds.attrs['measurements']}; identical tables: {ds.attrs['identical_tables']}")
+    click.echo(f"roll axis fitted at {-ds.attrs['fitted_duct_height_above_roll_axis']:.3f} m above the duct (not given in seed 001)")
+    click.echo(f"{'amp':>4} {'freq':>5} {'meas RAO':>9} {'theory':>9} {'err/peak':>8} {'meas ph':>8} {'theory':>8}")
+    for a in ds["amplitude"].values:
+        sub = ds.sel(amplitude=a)
+        for j, w in enumerate(ds["frequency"].values):
+            click.echo(f"{a:4g} {w:5.2f} {sub.measured_fluid_rao.values[j]:9.1f} {sub.theory_fluid_rao.values[j]:9.1f} "
+                       f"{sub.rao_error.values[j]:8.3f} {sub.measured_fluid_phase.values[j]:8.1f} {sub.theory_fluid_phase.values[j]:8.1f}")
+        click.echo(f"     RMS error/peak {float(sub.rms_rao_error):.3f}, RMS phase error {float(sub.rms_phase_error):.1f} deg, "
+                   f"measured/theory peak {float(sub.peak_ratio):.2f}")

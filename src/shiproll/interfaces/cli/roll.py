@@ -1,0 +1,88 @@
+"""CLI: nonlinear roll, time histories and the Floquet stability of the steady response."""
+
+import math
+
+import click
+
+from shiproll.interfaces.cli._common import (
+    FLOAT,
+    check_out_path,
+    write_result,
+    _emit,
+    _study_file,
+    _positive,
+    _finite,
+    file_argument,
+    preset_option,
+    json_option,
+    out_option,
+    cli,
+)
+
+
+@cli.group(short_help="Nonlinear roll: time histories, steady response, Floquet stability.")
+def roll():
+    """Nonlinear roll (seed 002 eq. 11): time histories, steady response, Floquet stability."""
+
+
+excitation_option = click.option(
+    "--excitation", type=click.Choice(["parametric", "beam", "both", "none"]), default="parametric", show_default=True,
+    help="parametric: GM varies at omega_e ([parametric]); beam: wave-slope moment ([waves]); both; none (free decay).",
+)
+
+
+def _model(study, excitation):
+    from shiproll.models.roll import NonlinearRollModel, RollExcitation, beam_sea_excitation
+
+    ship = study.require("ship")
+    moment = RollExcitation()
+    if excitation in ("beam", "both"):
+        waves = study.require("waves")
+        moment = beam_sea_excitation(ship, waves.wave, waves.effective_slope_factor)
+    delta_gm, we, phase = 0.0, 0.0, 0.0
+    if excitation in ("parametric", "both"):
+        we = abs(study.require("waves").wave.encounter_frequency)
+        delta_gm, phase = study.require("parametric").delta_gm, study.parametric.phase
+    return NonlinearRollModel(ship, RollExcitation(moment.moment_amplitude, moment.moment_frequency, delta_gm, we, phase))
+
+
+@roll.command("simulate")
+@file_argument
+@preset_option
+@excitation_option
+@click.option("--duration", type=FLOAT, help="[s]; default from [simulation].")
+@click.option("--initial-heel-deg", type=FLOAT, help="[deg]; default from [simulation].")
+@json_option
+@out_option()
+def roll_simulate(file, preset, excitation, duration, initial_heel_deg, as_json, out):
+    """Roll time history; capsize (GZ vanishing angle reached) is a recorded outcome."""
+    from shiproll.studies.roll import simulate_roll
+
+    study = _study_file(file, preset)
+    out = check_out_path(out) if out else None
+    sim = study.simulation
+    duration = _positive(duration, "--duration") or sim.duration
+    heel = math.radians(_finite(initial_heel_deg, "--initial-heel-deg")) if initial_heel_deg is not None else sim.initial_heel
+    ds = simulate_roll(_model(study, excitation), duration, heel, sim.initial_rate, sim.samples)
+    if out:
+        write_result(ds, out, "roll_history")
+    roll_deg = [math.degrees(x) for x in ds["roll_angle"].values]
+    _emit({"status": ds.attrs["status"], "message": ds.attrs["message"], "capsize_time": ds.attrs["capsize_time"],
+           "max_abs_roll_deg": max(abs(x) for x in roll_deg), "final_time": float(ds["time"][-1]),
+           "out": str(out) if out else None}, as_json)
+
+
+@roll.command("steady")
+@file_argument
+@preset_option
+@excitation_option
+@json_option
+def roll_steady(file, preset, excitation, as_json):
+    """Steady periodic roll and its Floquet multipliers (variational equation, Appendix 1).
+
+    Also the seed's approximation eq. 14 for a cubic GZ.
+    """
+    from shiproll.studies.roll import steady_roll
+
+    study = _study_file(file, preset)
+    _emit(steady_roll(_model(study, excitation)).summary(), as_json)

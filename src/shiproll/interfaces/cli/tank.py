@@ -1,0 +1,145 @@
+"""CLI: U-tube anti-roll tanks (seed 001, Lloyd; seed 000 formulation)."""
+
+import math
+
+import click
+
+from shiproll.descriptions.files import load_study
+from shiproll.errors import ShiprollInputError
+from shiproll.interfaces.cli._common import (
+    check_out_path,
+    write_result,
+    _emit,
+    _study_file,
+    _frequencies,
+    file_argument,
+    json_option,
+    out_option,
+    cli,
+)
+
+
+def _tank_input(file, preset):
+    """A tank from a study file's [tank] (with its [ship], if any) or a bundled tank preset."""
+    from shiproll.descriptions.presets import tank_preset
+
+    if (file is None) == (preset is None):
+        raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
+    if preset is not None:
+        return tank_preset(preset), None
+    study = load_study(file)
+    return study.require("tank"), study.ship
+
+
+@cli.group()
+def tank():
+    """U-tube anti-roll tanks (seed 001, Lloyd's linear model; seed 000's formulation)."""
+
+
+tank_preset_option = click.option("--preset", help="A bundled tank: omae2011, neves2007-1 ... neves2007-5.")
+
+
+@tank.command("info")
+@file_argument
+@tank_preset_option
+@click.option("--formulation", type=click.Choice(["lloyd", "neves2007"]), help="Override the file's formulation.")
+@json_option
+def tank_info_command(file, preset, formulation, as_json):
+    """Coefficients and design numbers: natural frequency, fluid mass, damping, GM loss.
+
+    FILE is a study file with a [tank] section (and a [ship] section for the mass fraction and the
+    free-surface loss of GM). Both formulations' natural frequencies are printed.
+    """
+    from dataclasses import replace
+
+    from shiproll.studies.tank import tank_info
+
+    utank, ship = _tank_input(file, preset)
+    if formulation:
+        utank = replace(utank, formulation=formulation)
+    _emit(tank_info(utank, ship), as_json)
+
+
+@tank.command("response")
+@file_argument
+@tank_preset_option
+@click.option("--frequencies", default="0.1:3.2:311", show_default=True, help="START:STOP:COUNT [rad/s].")
+@json_option
+@out_option()
+def tank_response_command(file, preset, frequencies, as_json, out):
+    """Tank angle and moment per unit prescribed roll over frequency (seed 001 eqs. 7-12)."""
+    import numpy as np
+
+    from shiproll.studies.tank import tank_response
+
+    utank, _ = _tank_input(file, preset)
+    out = check_out_path(out) if out else None
+    ds = tank_response(utank, _frequencies(frequencies))
+    if out:
+        write_result(ds, out, "tank_response")
+    i = int(np.argmax(ds["moment_ratio"].values))
+    _emit({"natural_frequency": ds.attrs["natural_frequency"], "peak_moment_ratio": float(ds["moment_ratio"][i]),
+           "peak_frequency": float(ds["frequency"][i]), "out": str(out) if out else None}, as_json)
+
+
+def _ship_and_tank(file, preset):
+    study = _study_file(file, preset)
+    return study.require("ship"), study.require("tank"), study
+
+
+@tank.command("rao")
+@file_argument
+@click.option("--preset", help="A bundled ship + tank study (e.g. 'trawler-tank').")
+@click.option("--frequencies", default=None, help="START:STOP:COUNT [rad/s]; default 0.3 to 2.5 omega_4.")
+@click.option("--time-domain", "time_domain", is_flag=True,
+              help="Also run the time-domain model at omega_4 and the [waves] slope, and compare.")
+@json_option
+@out_option()
+def tank_rao_command(file, preset, frequencies, time_domain, as_json, out):
+    """Roll and tank RAOs in regular beam seas with and without the tank; roll reduction."""
+    import numpy as np
+
+    from shiproll.studies.tank import roll_rao, roll_time_domain
+
+    ship, utank, study = _ship_and_tank(file, preset)
+    out = check_out_path(out) if out else None
+    w4 = ship.natural_frequency
+    w = _frequencies(frequencies) if frequencies else np.linspace(0.3 * w4, 2.5 * w4, 600)
+    ds = roll_rao(ship, utank, w)
+    if out:
+        write_result(ds, out, "roll_rao")
+    summary = {"peak_roll_reduction": ds.attrs["peak_roll_reduction"], "tuning_ratio": ds.attrs["tuning_ratio"],
+               "fluid_mass_fraction": ds.attrs["fluid_mass_fraction"],
+               "peak_roll_rao_without_tank": float(ds["roll_rao_without_tank"].max()),
+               "peak_roll_rao_with_tank": float(ds["roll_rao_with_tank"].max()), "out": str(out) if out else None}
+    if time_domain:
+        waves = study.require("waves").wave
+        slope = waves.slope_amplitude
+        td = roll_time_domain(ship, utank, w4, slope, duration=80 * 2 * math.pi / w4)
+        fd = roll_rao(ship, utank, np.array([w4]))
+        summary.update(time_domain_roll_amplitude=td.attrs["roll_amplitude"],
+                       frequency_domain_roll_amplitude=float(fd["roll_rao_with_tank"][0]) * slope,
+                       time_domain_status=td.attrs["status"])
+    _emit(summary, as_json)
+
+
+@tank.command("tuning")
+@file_argument
+@click.option("--preset", help="A bundled ship + tank study (e.g. 'trawler-tank').")
+@click.option("--tuning", default="0.7:1.5:17", show_default=True, help="w_t/w4 as START:STOP:COUNT.")
+@click.option("--mass", default="0.005:0.05:10", show_default=True, help="fluid mass / displacement as START:STOP:COUNT.")
+@json_option
+@out_option()
+def tank_tuning_command(file, preset, tuning, mass, as_json, out):
+    """Roll reduction against tank tuning and fluid-mass ratio (the tank is resized at each point)."""
+    from shiproll.studies.tank import tuning_study
+
+    ship, utank, _ = _ship_and_tank(file, preset)
+    out = check_out_path(out) if out else None
+    ds = tuning_study(ship, utank, _frequencies(tuning, "--tuning"), _frequencies(mass, "--mass"))
+    if out:
+        write_result(ds, out, "tank_tuning")
+    best = ds["peak_roll_reduction"].fillna(-1e9).argmax(...)
+    _emit({"best_peak_roll_reduction": float(ds["peak_roll_reduction"].max()),
+           "best_tuning_ratio": float(ds["tuning_ratio"][best["tuning_ratio"]]),
+           "best_mass_ratio": float(ds["mass_ratio"][best["mass_ratio"]]), "out": str(out) if out else None}, as_json)
