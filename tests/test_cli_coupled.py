@@ -1,4 +1,4 @@
-"""`shiproll simulate`, `shiproll map` and `shiproll study seed000` (Neves et al. 2007): JSON keys,
+"""`shiproll simulate`, `shiproll map` and `shiproll study neves2007` (Neves et al. 2007): JSON keys,
 NetCDF variables and coordinates, the tank flags, the coupled-model presets, and one-line errors."""
 
 import json
@@ -108,9 +108,9 @@ def test_map_json_netcdf_and_plot(capsys, tmp_path):
         assert json.loads(ds.attrs["inputs"])["froude_number"] == 0.2 and "largest_multiplier" in ds
 
 
-def test_study_seed000_quick(capsys, tmp_path):
+def test_study_neves2007_quick(capsys, tmp_path):
     folder = tmp_path / "study"
-    code, stdout, err = run(capsys, "study", "seed000", "--preset", "trawler", "--quick", "--frequency-ratio", "2.5:2.6:2",
+    code, stdout, err = run(capsys, "study", "neves2007", "--preset", "trawler", "--quick", "--frequency-ratio", "2.5:2.6:2",
                             "--wave-amplitude", "0.9:1.0:2", "--out", folder, "--json")
     assert code == 0, err
     s = json.loads(stdout)
@@ -127,7 +127,7 @@ def test_study_seed000_quick(capsys, tmp_path):
         assert {"delta_gm", "gm_ratio", "h_critical", "heave_amplitude", "pitch_amplitude"} <= set(ds.data_vars)
     assert s["quasi_static"]["largest_gm_ratio"] > 0
     # the text table on stdout says the convention and one line per map
-    code, stdout, err = run(capsys, "study", "seed000", "--preset", "trawler", "--frequency-ratio", "2.6:2.6:1",
+    code, stdout, err = run(capsys, "study", "neves2007", "--preset", "trawler", "--frequency-ratio", "2.6:2.6:1",
                             "--wave-amplitude", "1.0:1.0:1", "--out", tmp_path / "again")
     assert code == 0, err
     assert "tuning convention: physical (Lloyd)" in stdout and stdout.count("Neves et al. (2007) Fig.") >= 22
@@ -135,8 +135,8 @@ def test_study_seed000_quick(capsys, tmp_path):
 
 def test_study_help_speaks_to_naval_architects(capsys):
     code, stdout, _ = run(capsys, "study", "--help")
-    assert code == 0 and "Neves et al. (2007) Figs. 7-11" in stdout and "seed" in stdout  # the command's name only
-    code, stdout, _ = run(capsys, "study", "seed000", "--help")
+    assert code == 0 and "Neves et al. (2007) Figs. 7-11" in stdout and "neves2007" in stdout and "seed" not in stdout
+    code, stdout, _ = run(capsys, "study", "neves2007", "--help")
     assert code == 0 and "Neves et al. (2007) Figs. 7-11" in stdout and "physical (Lloyd" in stdout
 
 
@@ -145,7 +145,7 @@ def test_presets_list_shows_the_coupled_model(capsys):
     entries = json.loads(stdout)
     coupled = {e["name"]: e for e in entries["coupled_model_presets"]}
     assert coupled["trawler"]["exports"] == ["trawler_model.toml", "trawler_hull.toml"]
-    assert {"simulate", "map", "study seed000"} <= set(coupled["trawler"]["commands"])
+    assert {"simulate", "map", "study neves2007"} <= set(coupled["trawler"]["commands"])
     study = {e["name"]: e for e in entries["presets"]}["trawler"]
     assert study["exports"] == ["trawler.toml", "trawler_hull.toml"] and "simulate" not in study["commands"]
     code, stdout, _ = run(capsys, "presets", "list")

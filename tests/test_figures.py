@@ -143,7 +143,7 @@ def restoring_dataset():
 
 
 def coupled_datasets():
-    """The shapes of the coupled model's results (``shiproll.studies.coupled`` and ``seed000``), with
+    """The shapes of the coupled model's results (``shiproll.studies.coupled`` and ``neves2007``), with
     made-up numbers: a bare run that capsizes and a run with tank, a time-domain map with every state,
     a Floquet map, a set of maps and the quasi-static GM variation."""
     inputs = {"ship": "t", "tank": "none", "froude_number": 0.3, "frequency_ratio": 2.41, "wave_amplitude": 0.6}

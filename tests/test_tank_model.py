@@ -41,7 +41,7 @@ def test_omae2011_natural_frequency_is_about_1_3_rad_s():
 
 
 @pytest.mark.parametrize("row,omega_t,ratio", [(1, 0.773, 0.9), (2, 0.859, 1.0), (3, 0.944, 1.1), (4, 1.030, 1.2), (5, 1.116, 1.3)])
-def test_seed000_Table2_natural_frequencies(row, omega_t, ratio):
+def test_neves2007_Table2_natural_frequencies(row, omega_t, ratio):
     tank = tank_preset(f"neves2007-{row}")
     c = tank_coefficients(tank, "neves2007")  # the paper's formula, asked for by name to reproduce its table
     assert c.natural_frequency == pytest.approx(omega_t, abs=0.001)

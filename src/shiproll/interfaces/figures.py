@@ -1054,13 +1054,13 @@ def stability_map(ds, path):
 
 def stability_boundaries_figure(ds):
     """The stability boundaries (state >= 1) of one set of maps on one axes (Neves et al. (2007)
-    Figs. 7-11 in kind), from :func:`shiproll.studies.seed000.map_set`; each map's unstable area in
+    Figs. 7-11 in kind), from :func:`shiproll.studies.neves2007.map_set`; each map's unstable area in
     the legend, the tuning convention in the caption.
 
     Parameters
     ----------
     ds : xarray.Dataset
-        The result of :func:`shiproll.studies.seed000.map_set`.
+        The result of :func:`shiproll.studies.neves2007.map_set`.
 
     Returns
     -------
@@ -1096,7 +1096,7 @@ def stability_boundaries(ds, path):
 
 
 def quasi_static_gm_figure(ds):
-    """Why the ship rolls where it does (:func:`shiproll.studies.seed000.quasi_static_gm`): the
+    """Why the ship rolls where it does (:func:`shiproll.studies.neves2007.quasi_static_gm`): the
     quasi-static h = dGM/GM of the hull on the wave met at each w_e and the dynamic one along the
     coupled model's upright heave-pitch response, against the damped Mathieu threshold (Conceição &
     Neves eq. 7), and the upright heave and pitch amplitudes.
@@ -1104,7 +1104,7 @@ def quasi_static_gm_figure(ds):
     Parameters
     ----------
     ds : xarray.Dataset
-        The result of :func:`shiproll.studies.seed000.quasi_static_gm`.
+        The result of :func:`shiproll.studies.neves2007.quasi_static_gm`.
 
     Returns
     -------

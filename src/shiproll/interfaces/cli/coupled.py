@@ -275,7 +275,7 @@ QUICK_GRID = ("1.8:2.6:5", "0.2:1.0:3")
 FULL_GRID = ("1.5:3.0:31", "0.05:1.0:20")
 
 
-@study.command("seed000", short_help="Neves et al. (2007) Figs. 7-11: limits of stability with and without a U-tank.")
+@study.command("neves2007", short_help="Neves et al. (2007) Figs. 7-11: limits of stability with and without a U-tank.")
 @config_argument
 @model_preset_option
 @_tank_option()
@@ -292,7 +292,7 @@ FULL_GRID = ("1.5:3.0:31", "0.05:1.0:20")
               callback=lambda ctx, param, value: _check_dir(value, ctx), help="Folder for the maps, figures and tables "
                                                                              "(created if its parent exists).")
 @json_option
-def study_seed000(config, preset, tank, frequency_ratio, wave_amplitude, quick, method, integrator, out_dir, as_json):
+def study_neves2007(config, preset, tank, frequency_ratio, wave_amplitude, quick, method, integrator, out_dir, as_json):
     """Neves et al. (2007) Figs. 7-11 in kind: limits of stability over (w_e/w4, A_w) of the ship
     without tank at Fn 0.20 and 0.30 (Fig. 7), and with its tank at Fn 0.30 for tunings w_t/w4 =
     0.9 ... 1.3 at 3 % fluid mass (Figs. 8 and 9, tank damping 0.2 and 0.3) and fluid-mass ratios
@@ -308,7 +308,7 @@ def study_seed000(config, preset, tank, frequency_ratio, wave_amplitude, quick, 
     """
     from shiproll.interfaces import figures
     from shiproll.interfaces.output import make_out_dir, write_csv, write_netcdf
-    from shiproll.studies.seed000 import TUNING_CONVENTION, neves2007_parameter_studies
+    from shiproll.studies.neves2007 import TUNING_CONVENTION, neves2007_parameter_studies
 
     model, _ = _model(config, preset, tank, None, None, None)
     grid = QUICK_GRID if quick else FULL_GRID

@@ -1,4 +1,4 @@
-"""The parameter studies of Neves et al. (2007) Figs. 7-11 (shiproll.studies.seed000): the sets as
+"""The parameter studies of Neves et al. (2007) Figs. 7-11 (shiproll.studies.neves2007): the sets as
 the paper lists them, each set's maps with the tank designed as asked and the unstable area counted
 from the states, the table, and the quasi-static GM variation met along the frequency axis."""
 
@@ -10,7 +10,7 @@ import pytest
 from shiproll.descriptions.constants import GRAVITY
 from shiproll.descriptions.coupled import load_model_file
 from shiproll.descriptions.presets import COUPLED, preset_path
-from shiproll.studies import seed000
+from shiproll.studies import neves2007
 from shiproll.studies.coupled import resolve_model
 from shiproll.studies.coupled_design import ship_room
 from shiproll.studies.hull import gm_along_wave
@@ -26,7 +26,7 @@ def trawler():
 
 
 def test_paper_sets_as_in_neves_et_al_2007():
-    sets = {s.name: s for s in seed000.paper_sets()}
+    sets = {s.name: s for s in neves2007.paper_sets()}
     assert list(sets) == ["fig7", "fig8", "fig9", "fig10", "fig11"]
     assert sets["fig7"].parameter == "froude_number" and sets["fig7"].values == (0.20, 0.30) and not sets["fig7"].with_tank
     for name, eta in (("fig8", 0.2), ("fig9", 0.3)):
@@ -46,9 +46,9 @@ def cell_area(x, y):
 @pytest.fixture(scope="module")
 def tuning_set(trawler):
     model, resolved, room = trawler
-    spec = seed000.MapSet("fig8", "Neves et al. (2007) Fig. 8", "tuning_ratio", (0.9, 1.3), mass_ratio=0.02,
+    spec = neves2007.MapSet("fig8", "Neves et al. (2007) Fig. 8", "tuning_ratio", (0.9, 1.3), mass_ratio=0.02,
                           damping_ratio=0.3)
-    return seed000.map_set(model, spec, RATIOS, AMPLITUDES, resolved=resolved, room=room)
+    return neves2007.map_set(model, spec, RATIOS, AMPLITUDES, resolved=resolved, room=room)
 
 
 def test_a_set_of_maps_has_the_tanks_asked_and_counts_its_unstable_area(tuning_set):
@@ -68,8 +68,8 @@ def test_a_set_of_maps_has_the_tanks_asked_and_counts_its_unstable_area(tuning_s
 
 def test_the_bare_ship_set_runs_each_froude_number(trawler):
     model, resolved, room = trawler
-    spec = seed000.MapSet("fig7", "Neves et al. (2007) Fig. 7", "froude_number", (0.2, 0.3), froude_number=None)
-    ds = seed000.map_set(model, spec, RATIOS, [1.0], resolved=resolved, room=room)
+    spec = neves2007.MapSet("fig7", "Neves et al. (2007) Fig. 7", "froude_number", (0.2, 0.3), froude_number=None)
+    ds = neves2007.map_set(model, spec, RATIOS, [1.0], resolved=resolved, room=room)
     assert ds.attrs["tank"] == "without tank" and "tank_tuning_ratio" not in ds
     assert np.all(np.isnan(ds["tank_amplitude"].values) | (ds["tank_amplitude"].values == 0))
     # the Froude number reaches the maps: the upright heave differs between the two speeds
@@ -83,7 +83,7 @@ def test_the_bare_ship_set_runs_each_froude_number(trawler):
 
 
 def test_the_table_has_one_row_per_map(tuning_set):
-    table = seed000.unstable_areas({"fig8": tuning_set})
+    table = neves2007.unstable_areas({"fig8": tuning_set})
     assert table.sizes["map"] == 2 and list(table["value"].values) == [0.9, 1.3]
     assert np.allclose(table["unstable_area"], tuning_set["unstable_area"])
     assert list(table["figure"].values) == ["Neves et al. (2007) Fig. 8"] * 2
@@ -93,7 +93,7 @@ def test_the_table_has_one_row_per_map(tuning_set):
 @pytest.fixture(scope="module")
 def quasi(trawler):
     model, resolved, _ = trawler
-    return seed000.quasi_static_gm(model, np.array([1.8, 2.2, 2.6]), resolved=resolved, positions=8)
+    return neves2007.quasi_static_gm(model, np.array([1.8, 2.2, 2.6]), resolved=resolved, positions=8)
 
 
 def test_quasi_static_waves_follow_the_encounter_relation(trawler, quasi):
