@@ -132,7 +132,8 @@ def test_demo_quick(capsys, tmp_path):
     assert summary["fig5a_max_roll_deg"] > 10 and summary["fig5b_max_roll_deg_last_third"] < 0.5
     assert "sgisc_parametric_roll_against_kg.png" in names
     for level in ("sgisc_parametric_roll_level1", "sgisc_parametric_roll_level2"):
-        assert isinstance(summary[level]["vulnerable"], bool) and summary[level]["constants"].startswith("no")
+        assert summary[level]["vulnerable"] in (-1, 0, 1) and summary[level]["constants"].startswith("no")
+        assert summary[level]["verdict"] == {1: "vulnerable", 0: "not vulnerable", -1: "undetermined"}[summary[level]["vulnerable"]]
     assert summary["sgisc_parametric_roll_level2"]["c1"] <= 1
     assert {"design_search.toml", "design_trade_off.png", "design_search.nc"} <= names
     assert summary["design_search"]["best"]["tuning_ratio"] in (0.6, 0.8, 1.0) and summary["design_search"]["maps_computed"] > 1

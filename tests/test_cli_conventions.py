@@ -1,6 +1,7 @@
 """Conventions every command keeps: `--out` on each study command, output paths checked before the
 study runs, and test records that shiproll writes read back by `decay` and `forced`."""
 
+import importlib.metadata
 import json
 import math
 
@@ -115,6 +116,8 @@ def test_the_commands_that_had_no_out_write_their_dataset(capsys, tmp_path, name
     if suffix == ".nc":
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             assert variable in ds and "units" in ds[variable].attrs and "shiproll_version" in ds.attrs
+            versions = json.loads(ds.attrs["library_versions"])  # the bits depend on them
+            assert all(versions[name] == importlib.metadata.version(name) for name in ("numpy", "scipy", "numba"))
             if ds[variable].ndim == 0 and variable in summary:
                 assert float(ds[variable]) == pytest.approx(summary[variable])
     else:

@@ -11,7 +11,7 @@ from shiproll.studies.sgisc import parametric_roll_level1
 
 from cli_helpers import one_line_error, run
 
-KEYS = ("delta_gm1", "gm", "ratio", "r_pr", "method", "vulnerable", "length", "draft", "depth", "d_h", "d_l")
+KEYS = ("delta_gm1", "gm", "ratio", "r_pr", "method", "verdict", "vulnerable", "length", "draft", "depth", "d_h", "d_l")
 
 
 def test_the_default_ship_from_its_hull_preset_and_its_study_file(capsys, tmp_path):
@@ -22,10 +22,11 @@ def test_the_default_ship_from_its_hull_preset_and_its_study_file(capsys, tmp_pa
     assert code == 0, err
     summary = json.loads(out)
     assert all(k in summary for k in KEYS)
-    assert summary["method"] == "simplified" and isinstance(summary["vulnerable"], bool)
+    assert summary["method"] == "simplified" and summary["vulnerable"] in (0, 1)  # the simplified route is always determined
     assert summary["delta_gm1"] == pytest.approx(float(expected["delta_gm1"]), rel=1e-12)
     assert summary["ratio"] == pytest.approx(summary["delta_gm1"] / summary["gm"], rel=1e-12)
     assert summary["vulnerable"] == (summary["ratio"] > summary["r_pr"])
+    assert summary["verdict"] == ("vulnerable" if summary["vulnerable"] else "not vulnerable")
     assert "MSC.1/Circ.1627" in summary["criteria"] and "0.0167" in summary["source_wave_steepness"]
     with xr.open_dataset(tmp_path / "l1.nc", engine="h5netcdf") as ds:
         assert float(ds["delta_gm1"]) == pytest.approx(summary["delta_gm1"]) and ds["d_h"].attrs["units"] == "m"
@@ -104,7 +105,7 @@ def test_level2_json_and_netcdf(capsys, tmp_path):
                  "--roll-damping-ratio", "0.1", "--json", "--out", str(nc)])
     out = json.loads(capsys.readouterr().out)
     assert code == 0
-    for key in ("c1", "c2", "r_pr1", "r_pr2", "vulnerable"):
+    for key in ("c1", "c1_upper", "c2", "c2_upper", "r_pr1", "r_pr2", "verdict", "vulnerable", "undetermined"):
         assert key in out
     assert out["r_pr1"] == 0.06 and out["r_pr2"] == 0.025 and len(out["case_c1"]) == 16
     ds = xr.open_dataset(nc)

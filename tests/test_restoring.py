@@ -287,6 +287,9 @@ def test_toml_round_trip_and_error_table(box_fits, tmp_path):
     back = read_restoring_polynomial(path)
     assert np.array_equal(back.coefficients, poly.coefficients) and back.wave_length == 40.0
     assert back.fit_ranges == poly.fit_ranges
+    import importlib.metadata
+
+    assert f'"numpy": "{importlib.metadata.version("numpy")}"' in path.read_text()  # the versions behind the fit
     data = tomllib.loads(path.read_text())
     assert len(data["restoring"]["terms"]) == 40 + 16 + 40  # one line per allowed (force, term)
     assert data["fit_error"]["rms_K"] == [round(float(v), 5) for v in errors.rms_error.sel(force="K").values]

@@ -221,3 +221,37 @@ def test_level1_against_kg_finds_where_the_loading_becomes_vulnerable():
     assert flips[0] == 0 and flips[-1] == 1
     with pytest.raises(ShiprollInputError, match="kgs"):
         level1_against_kg(loading.offsets, [2.7], displacement=loading.displacement)
+
+
+def _one_crest_without_balance(monkeypatch, pick):
+    """gm_along_wave with the crest position ``pick(gm)`` lacking a balance (NaN), as a failed balance leaves it."""
+    import shiproll.studies.sgisc as level1
+
+    def patched(*args, **kwargs):
+        ds = gm_along_wave(*args, **kwargs)
+        gm = ds["gm"].values.copy()
+        gm[pick(gm)] = np.nan
+        out = ds.copy()
+        out["gm"] = (ds["gm"].dims, gm, ds["gm"].attrs)
+        out.attrs["problems"] = "no balance in heave and pitch with the crest at one position (test)"
+        return out
+
+    monkeypatch.setattr(level1, "gm_along_wave", patched)
+
+
+def test_a_crest_position_without_balance_cannot_read_safe(monkeypatch, trawler):
+    """Alternative route with one crest position lacking a balance: dGM1 over the others is a lower
+    bound. Where it is below R_PR the missing position decides (undetermined, flag -1), never "not
+    vulnerable"; where it is already above R_PR the loading is vulnerable whatever the missing GM is."""
+    kwargs = dict(displacement=trawler.displacement, density=trawler.density, route="alternative")
+    safe = parametric_roll_level1(trawler.offsets, trawler.kg, **kwargs)
+    tender = parametric_roll_level1(trawler.offsets, 3.05, **kwargs)
+    assert str(safe["verdict"].values) == "not vulnerable" and str(tender["verdict"].values) == "vulnerable"
+    middle = lambda gm: int(np.argsort(gm)[gm.size // 2])  # neither the largest nor the smallest GM  # noqa: E731
+    _one_crest_without_balance(monkeypatch, middle)
+    open_ = parametric_roll_level1(trawler.offsets, trawler.kg, **kwargs)
+    assert str(open_["verdict"].values) == "undetermined" and int(open_["vulnerable"]) == -1
+    assert float(open_["delta_gm1"]) == pytest.approx(float(safe["delta_gm1"]), rel=1e-12)  # the range is unchanged
+    assert "no balance" in open_.attrs["problems"]
+    shown = parametric_roll_level1(trawler.offsets, 3.05, **kwargs)
+    assert str(shown["verdict"].values) == "vulnerable" and int(shown["vulnerable"]) == 1

@@ -301,3 +301,88 @@ def test_bad_input_is_a_one_line_error(ship, kwargs, words):
     with pytest.raises(ShiprollInputError, match=words) as info:
         parametric_roll_level2(ship, args.pop("service_speed"), **args)
     assert "\n" not in str(info.value)
+
+
+# --- undetermined cases: recorded, shown, never counted silently -------------------------------------
+
+@pytest.mark.parametrize("c1, c2, verdict", [
+    ((0.0, 0.0084), (0.0, 0.0), "not vulnerable"),        # C1 passes even with the open case failing
+    ((0.05, 0.07), (0.2, 0.2), "undetermined"),            # C2 fails; the open C1 cases decide
+    ((0.07, 0.08), (0.02, 0.03), "undetermined"),          # C1 fails; the open C2 cases decide
+    ((0.07, 0.08), (0.03, 0.04), "vulnerable"),            # both fail whatever the open cases are
+    ((0.07, 0.08), (0.0, 0.025), "not vulnerable"),        # C2 <= R_PR2 at its upper bound: passes
+    ((0.06, 0.06), (0.5, 0.5), "not vulnerable"),          # determined, C1 = R_PR1 passes
+])
+def test_verdict_from_the_bounds_of_c1_and_c2(c1, c2, verdict):
+    """Not vulnerable when C1 <= R_PR1 or C2 <= R_PR2 (R_PR1 0.06, R_PR2 0.025): a bound that settles a
+    check settles it; otherwise the undetermined cases decide and the verdict says so."""
+    from shiproll.studies.sgisc_level2 import _verdict
+
+    found, note = _verdict(c1, c2, CONSTANTS)
+    assert found == verdict
+    if c1[0] == c1[1] and c2[0] == c2[1]:
+        assert note == "every case determined"
+    else:
+        assert note.startswith("the undetermined cases decide" if verdict == "undetermined" else
+                               "the undetermined cases cannot change")
+
+
+def _without_balance(tables, case: int):
+    """The tables with wave case ``case`` (1-based) lacking a balance at one crest position."""
+    case_gm = tables.case_gm.copy()
+    case_gm[case - 1, 2] = np.nan
+    return replace(tables, case_gm=case_gm,
+                   case_problems=(f"wave case {case}: no balance in heave and pitch with the crest at 67.17 m",))
+
+
+def test_an_undetermined_wave_case_is_reported_and_cannot_move_c1(ship, tables):
+    """Wave case 11 without a balance: C1 over the determined cases stays what it was, its upper bound
+    adds W_11, the verdict stands and says the open case cannot change it; JSON-able fields say which."""
+    base = level2_verdict(ship, tables, SERVICE_SPEED)
+    ds = level2_verdict(ship, _without_balance(tables, 11), SERVICE_SPEED)
+    assert float(ds["c1"]) == float(base["c1"]) == 0.0
+    assert float(ds["c1_upper"]) == pytest.approx(float(base["c1"]) + CONSTANTS.case_weights[10], abs=1e-15)
+    assert math.isnan(float(ds["case_c1"][10])) and not bool(ds["case_determined"][10])
+    assert int(ds["vulnerable"]) == 0 and str(ds["verdict"].values) == "not vulnerable"
+    assert "wave case 11" in ds.attrs["undetermined"] and "0.008367" in ds.attrs["undetermined"]
+    assert "cannot change" in ds.attrs["verdict_note"]
+    assert base.attrs["undetermined"] == "none" and base.attrs["verdict_note"] == "every case determined"
+
+
+def test_undetermined_wave_cases_that_could_change_the_verdict(ship, tables):
+    """At KG 2.96 m C2 fails (one speed case in resonance) and C1 passes: with wave case 6 (W 0.249)
+    undetermined C1 could fail too, so the verdict is undetermined (flag -1), and so is that KG in the
+    sweep; with only case 16 (W 7e-6) open it could not, and the loading is not vulnerable."""
+    kg = 2.96
+    open6 = level2_verdict(ship, _without_balance(tables, 6), SERVICE_SPEED, kg=kg)
+    assert float(open6["c2"]) > CONSTANTS.r_pr2 and float(open6["c1"]) <= CONSTANTS.r_pr1 < float(open6["c1_upper"])
+    assert str(open6["verdict"].values) == "undetermined" and int(open6["vulnerable"]) == -1
+    assert "decide" in open6.attrs["verdict_note"]
+    open16 = level2_verdict(ship, _without_balance(tables, 16), SERVICE_SPEED, kg=kg)
+    assert str(open16["verdict"].values) == "not vulnerable" and "cannot change" in open16.attrs["verdict_note"]
+    sweep = level2_against_kg(ship, [2.72, kg], SERVICE_SPEED, tables=_without_balance(tables, 6))
+    np.testing.assert_array_equal(sweep["vulnerable"].values, [0.0, -1.0])
+    assert sweep.attrs["undetermined_kgs"] == "2.96 m" and math.isnan(sweep.attrs["critical_kg"])
+
+
+def test_a_roll_that_reaches_a_gz_table_cut_short_is_undetermined(ship, tables):
+    """GZ tables that end at 20 deg (no balance beyond, as a failed balance would leave them): a roll
+    that reaches 20 deg cannot be judged against the 25 deg limit. Exactly the rolls that grew past
+    20 deg on the complete tables are undetermined (those that stayed below are unchanged), C2 counts
+    none of them, its upper bound all of them."""
+    kg = 2.96
+    end = math.radians(20.0)
+    fine = np.arange(tables.gz.shape[2]) * tables.heel_step
+    gz = tables.gz.copy()
+    gz[:, :, fine > end + 1e-12] = np.nan
+    cut = replace(tables, gz=gz, table_end=np.full(tables.heights.size, end))
+    full = level2_verdict(ship, tables, SERVICE_SPEED, kg=kg)
+    ds = level2_verdict(ship, cut, SERVICE_SPEED, kg=kg)
+    grown = full["largest_roll"].values
+    determined = ds["roll_determined"].values
+    assert not determined[grown > 20.5].any() and determined[grown < 19.5].all()
+    assert (grown > 20.5).any()  # the check has something to show at this KG
+    np.testing.assert_array_equal(ds["largest_roll"].values[grown < 19.5], grown[grown < 19.5])
+    assert float(ds["c2"]) == 0.0 and float(ds["c2_upper"]) >= float(full["c2"]) > CONSTANTS.r_pr2
+    assert "sea state" in ds.attrs["undetermined"] and "20 deg" in ds.attrs["undetermined"]
+    assert str(ds["verdict"].values) == "not vulnerable"  # C1 passes at this KG: the open rolls cannot change it

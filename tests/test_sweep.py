@@ -273,6 +273,23 @@ def test_resume_is_refused_by_another_shiproll_version(config, reference, folder
     assert "\n" not in str(info.value)
 
 
+def test_the_store_records_the_library_versions_and_a_resume_on_others_warns(config, reference, folder, monkeypatch):
+    """The bits of the maps depend on numpy, scipy, numba: the store records them, and a resume with
+    other versions says that its maps may differ in their last bits from the stored ones."""
+    import importlib.metadata
+    import json
+
+    from shiproll.errors import ShiprollWarning
+
+    recorded = json.loads(reference.attrs["library_versions"])
+    for name in ("numpy", "scipy", "numba", "zarr"):
+        assert recorded[name] == importlib.metadata.version(name)
+    other = json.dumps({**json.loads(sw.library_versions()), "numpy": "1.0.0"})
+    monkeypatch.setattr(sw, "library_versions", lambda: other)
+    with pytest.warns(ShiprollWarning, match=r"other library versions \(numpy .* -> 1\.0\.0\)"):
+        sw.run_sweep(config, folder / "reference.zarr", resume=True)
+
+
 def test_existing_or_foreign_store(config, reference, folder):
     with pytest.raises(ShiprollInputError, match="--resume"):
         sw.run_sweep(config, folder / "reference.zarr")

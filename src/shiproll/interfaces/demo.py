@@ -199,12 +199,14 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     summary["design_search"]["objective_units"] = found["units"]["objective"]
     summary["sgisc_parametric_roll_level1"] = {
         **{k: (level1[k].item() if level1[k].ndim == 0 else None) for k in ("delta_gm1", "gm", "ratio", "r_pr", "method",
-                                                                            "vulnerable")},
+                                                                            "verdict", "vulnerable")},
         "critical_kg_simplified": sweep.attrs["critical_kg_simplified"],
         "critical_kg_alternative": sweep.attrs["critical_kg_alternative"],
         "constants": level1.attrs["constants_checked_against_the_circular"]}
     summary["sgisc_parametric_roll_level2"] = {
-        **{k: level2[k].item() for k in ("c1", "c2", "r_pr1", "r_pr2", "vulnerable", "service_speed", "roll_period")},
+        **{k: level2[k].item() for k in ("c1", "c1_upper", "c2", "c2_upper", "r_pr1", "r_pr2", "verdict", "vulnerable",
+                                         "service_speed", "roll_period")},
+        "undetermined": level2.attrs["undetermined"],
         "critical_kg": sweep2.attrs["critical_kg"],
         "roll_damping": level2.attrs["roll_damping"] + f" (outside the method's ranges: {level2.attrs['ikeda_outside_ranges']})",
         "sea_states": "the 16 wave cases of C1 as sea states (the circular's scatter table not at hand)",

@@ -9,7 +9,7 @@ import json
 
 import numpy as np
 
-PROVENANCE = ("shiproll_version", "study", "inputs", "solver_settings", "created_utc")
+PROVENANCE = ("shiproll_version", "library_versions", "study", "inputs", "solver_settings", "created_utc")
 
 
 def _plain(value):

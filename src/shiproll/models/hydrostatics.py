@@ -232,18 +232,127 @@ def water_levels(geom, d, wave):
     return d if wave is None else d + wave.elevation(geom.x)
 
 
-MAX_WAVE_TRIM = math.radians(30.0)  # a balance on a wave trimmed further is a spurious root, not the ship afloat
+MAX_WAVE_TRIM = math.radians(45.0)  # a balance trimmed further is a spurious root (the ship on its end), not the ship afloat
+BALANCE_TOLERANCE = 1e-10  # |V / V_0 - 1| and |longitudinal lever| / L at which a sinkage-trim balance holds
+TRIM_SCAN_STEP = math.radians(1.0)  # the bracketed search's step in trim from its start to a sign change
+BREAKING_STEEPNESS = 1.0 / 7.0  # H / lambda of the steepest regular wave (Michell): balances are promised up to it
+
+
+def _level_for_volume(geom, volume, heel, trim, x_ref, wave, start):
+    """The water level d [m] at which the hull, heeled and trimmed, floats ``volume``: a bracketed root.
+
+    The immersed volume never decreases as the level rises (0 with the hull out of the water, the
+    hull's whole volume with it under), so a bracket grown from ``start`` by doubling steps always
+    holds the root when the hull can float at all; brentq then converges whatever the library version.
+    """
+    def excess(d):
+        return geom.immersion(water_levels(geom, d, wave), heel, trim, x_ref).volume - volume
+
+    step = max(geom.depth - geom.bottom, 1e-3 * geom.length)
+    lo, hi = start - step, start + step
+    f_lo, f_hi = excess(lo), excess(hi)
+    for _ in range(60):
+        if f_lo <= 0.0 <= f_hi:
+            break
+        step *= 2.0
+        if f_lo > 0.0:
+            lo, f_lo = lo - step, excess(lo - step)
+        else:
+            previous, hi = f_hi, hi + step
+            f_hi = excess(hi)
+            if f_hi == previous and -volume < f_hi < 0.0:  # the whole hull under water still displaces too little
+                break
+    if not f_lo <= 0.0 <= f_hi:
+        raise FloatingPointError(f"the hull cannot float {volume:.6g} m^3 at heel {math.degrees(heel):.1f} deg and "
+                                 f"trim {math.degrees(trim):.1f} deg (its whole volume is less)")
+    if f_lo == 0.0:
+        return lo
+    return brentq(excess, lo, hi, xtol=1e-12)
+
+
+def _balance_residuals(geom, volume, heel, lcg, kg, wave, d, trim):
+    """(V / V_0 - 1, longitudinal lever of B about G / L) of a balance candidate (both 0 at a balance)."""
+    imm = geom.immersion(water_levels(geom, d, wave), heel, trim, lcg)
+    lever = (imm.centre - np.array([lcg, 0.0, kg])) @ longitudinal_direction(heel, trim)
+    return imm.volume / volume - 1.0, lever / geom.length
+
+
+def _holds(geom, volume, heel, lcg, kg, wave, d, trim) -> bool:
+    """A candidate (d, trim) is a balance: finite, within the trim bound, residuals below the tolerance."""
+    if not (math.isfinite(d) and math.isfinite(trim) and abs(trim) < MAX_WAVE_TRIM):
+        return False
+    return all(abs(r) < BALANCE_TOLERANCE for r in _balance_residuals(geom, volume, heel, lcg, kg, wave, d, trim))
+
+
+def _surface_following_guess(geom, lcg, guess, wave):
+    """(level, trim) of a hull riding the wave's surface at LCG: on a wave much longer than the ship the
+    hull follows the local height and slope (bow down positive: a surface rising forward trims the bow up)."""
+    eta, h = wave.elevation(np.array([lcg]))[0], 1e-3 * geom.length
+    slope = (wave.elevation(np.array([lcg + h])) - wave.elevation(np.array([lcg - h])))[0] / (2 * h)
+    return guess[0] - eta, -math.atan(slope)
+
+
+def balance_bracketed(geom, volume, heel, lcg, kg, wave=None, start_trim: float = 0.0, start_level: float | None = None):
+    """Sinkage and trim balance by nested bracketed roots: for each trim the level that floats ``volume``
+    (:func:`_level_for_volume`), and the trim at which B lies under G along the ship.
+
+    The longitudinal lever of B about G rises through zero with trim at a stable balance (trim bow
+    down moves B forward); the search steps out from ``start_trim`` both ways by
+    :data:`TRIM_SCAN_STEP` to the nearest such sign change within +-:data:`MAX_WAVE_TRIM` and closes it
+    with brentq. Slower than the Newton-type solve of :func:`balance`, which falls back on it; it
+    converges wherever a balance within the trim bound exists. Returns (d, trim).
+    """
+    level = [geom.depth if start_level is None else start_level]
+
+    def lever(trim):
+        d = _level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
+        level[0] = d  # the next trim starts from this level (continuation)
+        return _balance_residuals(geom, volume, heel, lcg, kg, wave, d, trim)[1]
+
+    t0 = min(max(start_trim, -MAX_WAVE_TRIM + TRIM_SCAN_STEP), MAX_WAVE_TRIM - TRIM_SCAN_STEP)
+    f0 = lever(t0)
+    if f0 == 0.0:
+        return level[0], t0
+    bracket = None
+    n_steps = int(2 * MAX_WAVE_TRIM / TRIM_SCAN_STEP)
+    up, down = (t0, f0), (t0, f0)
+    for k in range(1, n_steps + 1):
+        t = t0 + k * TRIM_SCAN_STEP
+        if t < MAX_WAVE_TRIM:  # towards bow down: look for the lever turning positive
+            f = lever(t)
+            if up[1] <= 0.0 <= f:
+                bracket = (up[0], t)
+                break
+            up = (t, f)
+        t = t0 - k * TRIM_SCAN_STEP
+        if t > -MAX_WAVE_TRIM:  # towards bow up: look for the lever turning negative
+            f = lever(t)
+            if f <= 0.0 <= down[1]:
+                bracket = (t, down[0])
+                break
+            down = (t, f)
+        if t0 + k * TRIM_SCAN_STEP >= MAX_WAVE_TRIM and t0 - k * TRIM_SCAN_STEP <= -MAX_WAVE_TRIM:
+            break
+    if bracket is None:
+        raise FloatingPointError(f"no trim equilibrium within {math.degrees(MAX_WAVE_TRIM):g} deg of trim at heel "
+                                 f"{math.degrees(heel):.1f} deg")
+    trim = brentq(lever, *bracket, xtol=1e-13)
+    d = _level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
+    return d, trim
 
 
 def balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
-    """Equilibrium in sinkage (and trim): the water level d (and trim) that float ``volume`` at ``heel`` (with LCB under LCG if free_trim)."""
-    if not free_trim:
-        def f(d):
-            return geom.immersion(water_levels(geom, d, wave), heel).volume - volume
+    """Equilibrium in sinkage (and trim): the water level d (and trim) that float ``volume`` at ``heel``
+    (with LCB under LCG if free_trim), as (d, trim).
 
-        lo, hi = -geom.depth * 2, geom.depth * 3
-        d = brentq(f, lo, hi, xtol=1e-12)
-        return d, 0.0
+    Sinkage alone is a bracketed root. With trim, a Newton-type solve (scipy's hybr) is tried from
+    ``guess`` and, on a wave, from the hull riding the surface at LCG; a result counts when its
+    residuals are below :data:`BALANCE_TOLERANCE` (not by the solver's own convergence flag, whose
+    verdict on a root already found depends on rounding and on the library's version). Where no
+    try holds, :func:`balance_bracketed` finds it. FloatingPointError where no balance exists.
+    """
+    if not free_trim:
+        return _level_for_volume(geom, volume, heel, 0.0, lcg, wave, guess[0]), 0.0
     g = np.array([lcg, 0.0, kg])
 
     def equations(p):
@@ -252,19 +361,14 @@ def balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
         lever = (imm.centre - g) @ longitudinal_direction(heel, trim)
         return [imm.volume / volume - 1.0, lever / geom.length]
 
-    sol = root(equations, guess, method="hybr", options={"xtol": 1e-12})
-    if wave is not None and not (sol.success and abs(sol.x[1]) < MAX_WAVE_TRIM):
-        # on a wave much longer than the ship the hull rides the local surface: start from its height and
-        # slope at LCG (bow down positive: a surface rising forward trims the bow up). From a guess where the
-        # hull is out of the water or under it, the solver can wander to a root with the ship on its end.
-        eta, h = wave.elevation(np.array([lcg]))[0], 1e-3 * geom.length
-        slope = (wave.elevation(np.array([lcg + h])) - wave.elevation(np.array([lcg - h])))[0] / (2 * h)
-        for level in (guess[0] - eta, guess[0]):
-            sol = root(equations, [level, -math.atan(slope)], method="hybr", options={"xtol": 1e-12})
-            if sol.success and abs(sol.x[1]) < MAX_WAVE_TRIM:
-                break
-        else:
-            raise FloatingPointError(f"no trim equilibrium on the wave at heel {math.degrees(heel):.1f} deg")
-    if not sol.success:
-        raise FloatingPointError(f"no trim equilibrium at heel {math.degrees(heel):.1f} deg: {sol.message}")
-    return float(sol.x[0]), float(sol.x[1])
+    starts = [list(guess)]
+    if wave is not None:
+        level, trim = _surface_following_guess(geom, lcg, guess, wave)
+        starts += [[level, trim], [guess[0], trim]]
+    for start in starts:
+        sol = root(equations, start, method="hybr", options={"xtol": 1e-12})
+        d, trim = float(sol.x[0]), float(sol.x[1])
+        if _holds(geom, volume, heel, lcg, kg, wave, d, trim):
+            return d, trim
+    start_level, start_trim = (guess[0], guess[1]) if wave is None else _surface_following_guess(geom, lcg, guess, wave)
+    return balance_bracketed(geom, volume, heel, lcg, kg, wave, start_trim, start_level)

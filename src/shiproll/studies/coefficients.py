@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from shiproll import __version__
 from shiproll.descriptions.restoring import (
     DEFAULT_FIT_RANGES,
     FORCE_UNITS,
@@ -25,7 +26,7 @@ from shiproll.descriptions.restoring import (
 )
 from shiproll.errors import ShiprollInputError
 from shiproll.models.restoring import HydrostaticRestoring, fit_restoring_polynomial
-from shiproll.studies.provenance import coordinate, provenance
+from shiproll.studies.provenance import coordinate, library_versions, provenance
 
 #: Amplitudes of the error table, as fractions of the fit's largest amplitude.
 ERROR_AMPLITUDE_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
@@ -122,6 +123,7 @@ def polynomial_toml(poly: RestoringPolynomial, errors: xr.Dataset | None = None)
         "# on the ship: Z up, K port side up, M bow down; z [m] up, phi [rad] port up, theta [rad] bow down, about G;",
         "# A [m] the wave amplitude; h = 1 (harmonic 0), cos(m chi) (harmonic m), sin(m chi) (harmonic -m), chi the",
         "# wave phase at G: eta(x) = A cos(k (x - x_G) - chi). Terms left out are zero.",
+        f"# shiproll {__version__}, libraries {library_versions()}",
         "",
         "[restoring]",
         f'format = "{FORMAT}"',

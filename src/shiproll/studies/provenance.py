@@ -2,7 +2,10 @@
 
 import dataclasses
 import datetime
+import importlib.metadata
 import json
+import platform
+import sys
 
 import numpy as np
 import xarray as xr
@@ -24,10 +27,28 @@ def _plain(value):
     return value
 
 
+CORE_LIBRARIES = ("numpy", "scipy", "numba", "xarray")  # every result's bits depend on these
+OPTIONAL_LIBRARIES = ("capytaine", "dask", "distributed", "zarr", "trimesh", "h5netcdf")  # recorded where used
+
+
+def library_versions() -> str:
+    """JSON text of the versions behind a result: Python, the core numerical libraries, and those of
+    the optional ones that this process has imported (used): a result's last bits depend on them."""
+    versions = {"python": platform.python_version()}
+    for name in CORE_LIBRARIES + tuple(n for n in OPTIONAL_LIBRARIES if n in sys.modules):
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return json.dumps(versions, sort_keys=True)
+
+
 def provenance(study: str, inputs, settings) -> dict[str, str]:
-    """attrs for a result Dataset: version, study name, inputs and solver settings as JSON text."""
+    """attrs for a result Dataset: version, study name, inputs and solver settings as JSON text, and the
+    versions of the libraries behind it (:func:`library_versions`)."""
     return {
         "shiproll_version": __version__,
+        "library_versions": library_versions(),
         "study": study,
         "inputs": json.dumps(_plain(inputs), sort_keys=True),
         "solver_settings": json.dumps(_plain(settings), sort_keys=True),

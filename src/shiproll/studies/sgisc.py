@@ -33,6 +33,20 @@ from shiproll.studies.hull import gm_along_wave
 from shiproll.studies.provenance import provenance
 
 ROUTES = ("auto", "simplified", "alternative")
+VERDICT_FLAGS = {"not vulnerable": 0, "vulnerable": 1, "undetermined": -1}  # the int8 ``vulnerable`` flag of a check
+
+
+def verdict_variables(verdict: str, level: int) -> dict:
+    """``verdict`` (text) and ``vulnerable`` (int8 flag, CF flag_values / flag_meanings: 1 vulnerable,
+    0 not, -1 undetermined: the cases that could not be computed decide it) of a check's Dataset."""
+    return {
+        "verdict": ((), verdict, {"long_name": f"Level {level} verdict: vulnerable, not vulnerable, or undetermined "
+                                               "(the cases that could not be computed decide it)"}),
+        "vulnerable": ((), np.int8(VERDICT_FLAGS[verdict]),
+                       {"long_name": f"vulnerable at Level {level}: 1 yes, 0 no, -1 undetermined",
+                        "flag_values": np.array(list(VERDICT_FLAGS.values()), dtype=np.int8),
+                        "flag_meanings": " ".join(k.replace(" ", "_") for k in VERDICT_FLAGS)}),
+    }
 
 VARIABLES = {  # name: (units, long name)
     "delta_gm1": ("m", "Level 1 amplitude of the GM variation dGM1"),
@@ -170,18 +184,23 @@ def parametric_roll_level1(offsets: HullOffsets, kg: float, draft: float | None 
     wave_height = constants.wave_steepness * length
     gm_max = gm_min = math.nan
     problems = "none"
+    complete = True
     if method == "simplified":
         delta_gm1 = (i_h - i_l) / (2.0 * volume)
     else:
         positions = int(round(constants.wave_length_ratio / constants.crest_spacing))
         wave = gm_along_wave(offsets, kg, wave_length, wave_height, positions, draft=d, density=density,
                              progress=progress)
-        gm_max, gm_min, problems = wave.attrs["gm_max"], wave.attrs["gm_min"], wave.attrs["problems"]
+        found = np.isfinite(wave["gm"].values)
+        complete, problems = bool(found.all()), wave.attrs["problems"]
+        if found.any():  # over the crest positions with a balance: the half range can only grow with the others
+            gm_max, gm_min = (float(f(wave["gm"].values[found])) for f in (np.max, np.min))
         delta_gm1 = 0.5 * (gm_max - gm_min)
     r_pr = constants.standard_r_pr(cm, bilge_keel_area, length, breadth, sharp_bilge)
     ratio = delta_gm1 / gm
-    # a wave on which no balance exists cannot show the loading safe: vulnerable (problems says why)
-    vulnerable = bool(not ratio <= r_pr)
+    # where crest positions have no balance, dGM1 over the others is a lower bound: above R_PR it shows
+    # the loading vulnerable; below it, the missing positions decide (undetermined, problems says why)
+    verdict = "vulnerable" if ratio > r_pr else "not vulnerable" if complete else "undetermined"
     values = {"delta_gm1": delta_gm1, "gm": gm, "ratio": ratio, "r_pr": r_pr, "length": length, "breadth": breadth,
               "draft": d, "depth": depth, "full_load_draft": full_load_draft, "d_h": d_h, "d_l": d_l, "i_h": i_h,
               "i_l": i_l, "volume": volume, "reserve_ratio": reserve, "gm_max": gm_max, "gm_min": gm_min,
@@ -190,7 +209,7 @@ def parametric_roll_level1(offsets: HullOffsets, kg: float, draft: float | None 
     data = {k: ((), float(v), {"units": VARIABLES[k][0], "long_name": VARIABLES[k][1]}) for k, v in values.items()}
     data["method"] = ((), method, {"long_name": "route of dGM1: simplified (waterplane inertias) or alternative "
                                                 "(GM on the wave)"})
-    data["vulnerable"] = ((), vulnerable, {"long_name": "vulnerable at Level 1 (dGM1 / GM > R_PR)"})
+    data.update(verdict_variables(verdict, 1))
     sources = {f"source_{k}": v for k, v in constants.sources.items()}
     return xr.Dataset(data, attrs={
         **provenance("sgisc_parametric_roll_level1",
@@ -224,6 +243,7 @@ def level1_against_kg(offsets: HullOffsets, kgs, draft: float | None = None, dis
     routes = ("simplified", "alternative")
     fields = ("ratio", "r_pr", "delta_gm1", "gm")
     values = {f: np.full((len(routes), kgs.size), np.nan) for f in fields}
+    flags = np.full((len(routes), kgs.size), np.nan)
     usable = {}
     for r, route in enumerate(routes):
         for i, kg in enumerate(kgs):
@@ -237,18 +257,19 @@ def level1_against_kg(offsets: HullOffsets, kgs, draft: float | None = None, dis
                 continue  # GM <= 0 at this KG
             for f in fields:
                 values[f][r, i] = float(ds[f])
-    vulnerable = np.where(np.isfinite(values["ratio"]), values["ratio"] > values["r_pr"], np.nan)
+            flags[r, i] = float(ds["vulnerable"])
+    vulnerable = flags
     attrs = {}
     for r, route in enumerate(routes):
-        excess = values["ratio"][r] - values["r_pr"][r]
+        excess = np.where(flags[r] == -1.0, np.nan, values["ratio"][r] - values["r_pr"][r])  # undetermined: no crossing
         cross = np.flatnonzero((excess[:-1] <= 0) & (excess[1:] > 0))
         attrs[f"critical_kg_{route}"] = (float(kgs[cross[0]] + (kgs[cross[0] + 1] - kgs[cross[0]]) * -excess[cross[0]]
                                                / (excess[cross[0] + 1] - excess[cross[0]])) if cross.size else math.nan)
         attrs[f"route_{route}"] = usable.get(route, "applies")
     dims = ("route", "kg")
     data = {f: (dims, values[f], {"units": VARIABLES[f][0], "long_name": VARIABLES[f][1]}) for f in fields}
-    data["vulnerable"] = (dims, vulnerable, {"long_name": "vulnerable at Level 1 (1) or not (0); NaN where GM <= 0",
-                                             "units": "1"})
+    data["vulnerable"] = (dims, vulnerable, {"long_name": "vulnerable at Level 1 (1) or not (0); -1 undetermined; NaN "
+                                                          "where GM <= 0", "units": "1"})
     from shiproll.studies.provenance import coordinate
 
     return xr.Dataset(data, coords={"route": list(routes), "kg": coordinate(kgs, "kg", "height of G above the baseline", "m")},

@@ -48,7 +48,7 @@ from shiproll.solvers.wave_gz_roll import largest_roll_batch
 from shiproll.studies.damping import hull_particulars
 from shiproll.studies.hull import gm_along_wave, gz_curve
 from shiproll.studies.provenance import coordinate, provenance
-from shiproll.studies.sgisc import midship_coefficient
+from shiproll.studies.sgisc import midship_coefficient, verdict_variables
 from shiproll.studies.ship import roll_ship
 
 TABLE_HEELS_DEG = np.arange(0.0, 80.0 + 1e-9, 2.5)  # GZ on the wave is computed here ...
@@ -63,17 +63,20 @@ class Level2Tables:
 
     kg: float
     gm: float  # calm GM at kg
-    case_gm: np.ndarray  # (cases, crests) GM on each wave case
+    case_gm: np.ndarray  # (cases, crests) GM on each wave case; NaN where no balance was found
     case_problems: tuple
     heights: np.ndarray  # (sea states,) h_eff
-    gz: np.ndarray  # (sea states, crests, fine heels) GZ on the effective wave at kg
+    gz: np.ndarray  # (sea states, crests, fine heels) GZ on the effective wave at kg; NaN past a table's end
     heel_step: float  # [rad] of the fine grid
     table_problems: tuple
+    table_end: np.ndarray  # (sea states,) [rad] last heel of each GZ table (TABLE_HEELS_DEG[-1]: complete)
 
 
-def _gz_on_wave_table(offsets, kg, displacement, length, height, crests) -> tuple[np.ndarray, str]:
-    """(crests, fine heels) GZ on the wave (length, height) at each crest position, cut at the first heel
-    where any crest position has no balance; and the problem text."""
+def _gz_on_wave_table(offsets, kg, displacement, length, height, crests) -> tuple[np.ndarray, float, str]:
+    """(crests, fine heels) GZ on the wave (length, height) at each crest position, NaN from the first heel
+    where any crest position has no balance; the table's last heel [rad] (0 if it has fewer than three);
+    and the problem text. A table cut short is a recorded outcome: the rolls that reach its end are
+    undetermined where the end lies below the roll limit (:func:`level2_verdict`)."""
     rows = []
     for c in crests:
         ds = gz_curve(offsets, kg, TABLE_HEELS_DEG, displacement=displacement, wave=WaveProfile(length, height, c))
@@ -81,16 +84,19 @@ def _gz_on_wave_table(offsets, kg, displacement, length, height, crests) -> tupl
     gz = np.array(rows)
     ok = np.all(np.isfinite(gz), axis=0)
     last = int(np.argmin(ok)) if not ok.all() else ok.size
+    fine = np.arange(0.0, math.radians(TABLE_HEELS_DEG[-1]) + 1e-12, math.radians(FINE_HEEL_STEP_DEG))
+    table = np.full((len(crests), fine.size), np.nan)
     if last < 3:
-        raise ShiprollInputError(f"no balance on the effective wave {height:.3g} m high beyond {TABLE_HEELS_DEG[last - 1]:g} deg: "
-                                 "no GZ table for the roll")
+        return table, 0.0, (f"no balance on the {height:.3g} m wave beyond {TABLE_HEELS_DEG[max(last - 1, 0)]:g} deg: "
+                            "no GZ table for the roll")
     heels = np.radians(TABLE_HEELS_DEG[:last])
     problem = "none" if last == ok.size else f"GZ on the {height:.3g} m wave ends at {math.degrees(heels[-1]):g} deg (no balance beyond)"
-    fine = np.arange(0.0, heels[-1] + 1e-12, math.radians(FINE_HEEL_STEP_DEG))
     # odd in heel: spline through the mirrored points so that the curve is smooth through upright
     both = np.concatenate([-heels[:0:-1], heels])
     values = np.concatenate([-gz[:, last - 1:0:-1], gz[:, :last]], axis=1)
-    return CubicSpline(both, values, axis=1)(fine), problem
+    inside = fine <= heels[-1] + 1e-12
+    table[:, inside] = CubicSpline(both, values, axis=1)(fine[inside])
+    return table, float(heels[-1]), problem
 
 
 def level2_tables(ship: HullShip, constants: ParametricRollLevel2Constants | None = None, progress=None) -> Level2Tables:
@@ -115,18 +121,18 @@ def level2_tables(ship: HullShip, constants: ParametricRollLevel2Constants | Non
     heights = np.array([effective_wave_height(hs, tz, length, constants.effective_wave_factor)
                         for hs, tz in zip(constants.sea_state_heights, constants.sea_state_periods)])
     crests = lo.offsets.stations[0] + np.arange(positions) * length / positions
-    tables, problems = [], []
+    tables, ends, problems = [], [], []
     for j, h in enumerate(heights):
-        table, problem = _gz_on_wave_table(lo.offsets, lo.kg, displacement, length, float(h), crests)
+        table, end, problem = _gz_on_wave_table(lo.offsets, lo.kg, displacement, length, float(h), crests)
         tables.append(table)
+        ends.append(end)
         if problem != "none":
             problems.append(f"sea state {j + 1}: {problem}")
         if progress is not None:
             progress(n_cases + j + 1, total)
-    n_heel = min(t.shape[1] for t in tables)
     return Level2Tables(kg=lo.kg, gm=statics["gm"], case_gm=case_gm, case_problems=tuple(case_problems),
-                        heights=heights, gz=np.array([t[:, :n_heel] for t in tables]),
-                        heel_step=math.radians(FINE_HEEL_STEP_DEG), table_problems=tuple(problems))
+                        heights=heights, gz=np.array(tables), heel_step=math.radians(FINE_HEEL_STEP_DEG),
+                        table_problems=tuple(problems), table_end=np.array(ends))
 
 
 def ikeda_roll_damping(ship: HullShip, omega: float, bilge_keel_length: float = 0.0, bilge_keel_breadth: float = 0.0):
@@ -183,8 +189,9 @@ def level2_verdict(ship: HullShip, tables: Level2Tables, service_speed: float, *
     cm = midship_coefficient(offsets, draft)
     area = 2.0 * bilge_keel_length * bilge_keel_breadth
     r_pr = level1_constants.standard_r_pr(cm, area, length, breadth, sharp_bilge)
-    # C1
+    # C1: a wave case without a balance at some crest position is undetermined, never a C_i of 0 or 1
     case_gm = tables.case_gm - shift
+    case_determined = np.all(np.isfinite(case_gm), axis=1)
     gm_mean = case_gm.mean(axis=1)
     delta_gm = 0.5 * (case_gm.max(axis=1) - case_gm.min(axis=1))
     lam = constants.case_wave_lengths
@@ -192,8 +199,8 @@ def level2_verdict(ship: HullShip, tables: Level2Tables, service_speed: float, *
         v_pr = np.abs(2.0 * lam / roll_period * np.sqrt(gm_mean / gm) - np.sqrt(GRAVITY * lam / (2.0 * math.pi)))
         ratio = delta_gm / gm_mean
         safe = (gm_mean > 0) & ((ratio < r_pr) | (v_pr > service_speed))
-    c1_case = np.where(safe, 0.0, 1.0)  # NaN (no balance on the wave) fails both conditions
-    c1 = float(constants.case_weights @ c1_case)
+    c1_case = np.where(case_determined, np.where(safe, 0.0, 1.0), np.nan)
+    c1_bounds = _bounds(constants.case_weights, c1_case)
     # C2: damping, then every sea state x speed case in one batch
     if damping_ratio is None:
         (b1, b2, b3), fit_error, outside = ikeda_roll_damping(at_kg, omega_phi, bilge_keel_length, bilge_keel_breadth)
@@ -223,17 +230,69 @@ def level2_verdict(ship: HullShip, tables: Level2Tables, service_speed: float, *
                                            b3, rolling.weight, constants.initial_heel, dt, steps)
     largest = largest.reshape(n_seas, len(cases))
     capsized = capsized.reshape(n_seas, len(cases))
-    exceeds = (largest > constants.roll_limit) | capsized
-    c2_case = constants.sea_state_weights @ exceeds.astype(float)
-    c2 = float(c2_case.mean())
-    vulnerable = not (c1 <= constants.r_pr1 or c2 <= constants.r_pr2)
+    # a roll that leaves a GZ table cut short by a failed balance, below the roll limit, is undetermined;
+    # one that leaves a complete table capsizes, one that leaves it past the limit exceeds the limit
+    cut_short = tables.table_end < math.radians(TABLE_HEELS_DEG[-1]) - 1e-12
+    roll_determined = ~(capsized & (cut_short[:, None] & (tables.table_end[:, None] <= constants.roll_limit)))
+    exceeds = np.where(roll_determined, ((largest > constants.roll_limit) | capsized).astype(float), np.nan)
+    c2_bounds = np.array([_bounds(constants.sea_state_weights, exceeds[:, k]) for k in range(len(cases))])
+    c2_case = c2_bounds[:, 0]
+    c2, c2_upper = (float(b) for b in c2_bounds.mean(axis=0))
+    verdict, note = _verdict(c1_bounds, (c2, c2_upper), constants)
+    undetermined = _undetermined_text(case_determined, roll_determined, tables, cases, constants)
     values = dict(b1=b1, b2=b2, b3=b3, bilge_keel_breadth=bilge_keel_breadth,
-                    bilge_keel_length=bilge_keel_length, c1=c1, c1_case=c1_case, c2=c2, c2_case=c2_case,
-                    cases=cases, damping_ratio=damping_ratio, damping_source=damping_source, delta_gm=delta_gm,
-                    exceeds=exceeds, fit_error=fit_error, gm=gm, gm_mean=gm_mean, kg=kg, largest=largest,
-                    outside=outside, r_pr=r_pr, rates=rates, ratio=ratio, roll_period=roll_period,
-                    service_speed=service_speed, shift=shift, tables=tables, v_pr=v_pr, vulnerable=vulnerable)
+                  bilge_keel_length=bilge_keel_length, c1=c1_bounds[0], c1_upper=c1_bounds[1], c1_case=c1_case,
+                  c2=c2, c2_upper=c2_upper, c2_case=c2_case, c2_case_upper=c2_bounds[:, 1], cases=cases,
+                  case_determined=case_determined, damping_ratio=damping_ratio, damping_source=damping_source,
+                  delta_gm=delta_gm, exceeds=exceeds, fit_error=fit_error, gm=gm, gm_mean=gm_mean, kg=kg,
+                  largest=largest, outside=outside, r_pr=r_pr, rates=rates, ratio=ratio, roll_determined=roll_determined,
+                  roll_period=roll_period, service_speed=service_speed, shift=shift, tables=tables,
+                  undetermined=undetermined, v_pr=v_pr, verdict=verdict, verdict_note=note)
     return _dataset(values, ship, constants)
+
+
+def _bounds(weights: np.ndarray, outcomes: np.ndarray) -> tuple[float, float]:
+    """(lower, upper) of sum W_i C_i with C_i in {0, 1} known and NaN (undetermined) taken as 0, then as 1."""
+    known = np.where(np.isfinite(outcomes), outcomes, 0.0)
+    return float(weights @ known), float(weights @ np.where(np.isfinite(outcomes), outcomes, 1.0))
+
+
+def _verdict(c1: tuple[float, float], c2: tuple[float, float], constants: ParametricRollLevel2Constants) -> tuple[str, str]:
+    """The Level 2 verdict from C1 and C2 known within (lower, upper), and a line on whether the
+    undetermined cases could change it. Not vulnerable when C1 <= R_PR1 or C2 <= R_PR2."""
+    def state(bounds, limit):
+        lo, hi = bounds
+        return "passes" if hi <= limit else "fails" if lo > limit else "open"
+
+    s1, s2 = state(c1, constants.r_pr1), state(c2, constants.r_pr2)
+    if "passes" in (s1, s2):
+        verdict = "not vulnerable"
+    elif s1 == s2 == "fails":
+        verdict = "vulnerable"
+    else:
+        verdict = "undetermined"
+    if c1[0] == c1[1] and c2[0] == c2[1]:
+        return verdict, "every case determined"
+    parts = [f"C1 = {c1[0]:.4g} to {c1[1]:.4g} against R_PR1 = {constants.r_pr1:g}",
+             f"C2 = {c2[0]:.4g} to {c2[1]:.4g} against R_PR2 = {constants.r_pr2:g}"]
+    if verdict == "undetermined":
+        return verdict, "the undetermined cases decide the verdict: " + "; ".join(parts)
+    return verdict, "the undetermined cases cannot change the verdict: " + "; ".join(parts)
+
+
+def _undetermined_text(case_determined, roll_determined, tables: Level2Tables, cases, constants) -> str:
+    """Which cases are undetermined and why (one line; "none" if every case is determined)."""
+    parts = []
+    problems = {p.split(":")[0]: p for p in tables.case_problems}
+    for i in np.flatnonzero(~case_determined):
+        why = problems.get(f"wave case {i + 1}", f"wave case {i + 1}: no GM on the wave")
+        parts.append(f"C1 {why} (weight {constants.case_weights[i]:.6g})")
+    for j, k in zip(*np.nonzero(~roll_determined)):
+        heading, speed = cases[k]
+        parts.append(f"C2 sea state {j + 1} ({heading}{f' {speed / 0.5144444:.3g} kn' if speed else ''}): the roll reached "
+                     f"the end of its GZ table at {math.degrees(tables.table_end[j]):g} deg, below the "
+                     f"{math.degrees(constants.roll_limit):g} deg limit, where no balance on the wave was found beyond")
+    return "; ".join(parts) or "none"
 
 
 def _dataset(v: dict, ship: HullShip, constants: ParametricRollLevel2Constants) -> xr.Dataset:
@@ -243,11 +302,15 @@ def _dataset(v: dict, ship: HullShip, constants: ParametricRollLevel2Constants) 
 
     case, sea, speed = ("wave_case",), ("sea_state",), ("speed_case",)
     data = {
-        "c1": scalar(v["c1"], "1", "C1: weighted share of wave cases failing the GM conditions"),
-        "c2": scalar(v["c2"], "1", "C2: weighted share of sea states whose roll exceeds the limit, mean of the 7 cases"),
+        "c1": scalar(v["c1"], "1", "C1: weighted share of wave cases failing the GM conditions (undetermined cases "
+                                   "counted as passing)"),
+        "c1_upper": scalar(v["c1_upper"], "1", "C1 with the undetermined wave cases counted as failing"),
+        "c2": scalar(v["c2"], "1", "C2: weighted share of sea states whose roll exceeds the limit, mean of the 7 cases "
+                                   "(undetermined rolls counted as within the limit)"),
+        "c2_upper": scalar(v["c2_upper"], "1", "C2 with the undetermined rolls counted as exceeding the limit"),
         "r_pr1": scalar(constants.r_pr1, "1", "limit R_PR1 of C1"),
         "r_pr2": scalar(constants.r_pr2, "1", "limit R_PR2 of C2"),
-        "vulnerable": scalar(bool(v["vulnerable"]), "1", "vulnerable at Level 2 (C1 > R_PR1 and C2 > R_PR2)"),
+        **verdict_variables(v["verdict"], 2),
         "kg": scalar(v["kg"], "m", "height of G above the baseline"),
         "gm": scalar(v["gm"], "m", "calm-water GM"),
         "r_pr": scalar(v["r_pr"], "1", "standard R_PR (C1's limit of dGM / GM)"),
@@ -263,16 +326,24 @@ def _dataset(v: dict, ship: HullShip, constants: ParametricRollLevel2Constants) 
         "case_delta_gm": (case, v["delta_gm"], {"units": "m", "long_name": "dGM(H_i): half the range of GM on the wave"}),
         "case_ratio": (case, v["ratio"], {"units": "1", "long_name": "dGM(H_i) / GM(H_i)"}),
         "case_v_pr": (case, v["v_pr"], {"units": "m/s", "long_name": "V_PRi: speed of parametric resonance"}),
-        "case_c1": (case, v["c1_case"], {"units": "1", "long_name": "C_i of C1 (1: fails both conditions)"}),
+        "case_c1": (case, v["c1_case"], {"units": "1", "long_name": "C_i of C1 (1: fails both conditions; NaN: "
+                                                                    "undetermined, no balance on the wave)"}),
+        "case_determined": (case, v["case_determined"], {"long_name": "GM found at every crest position of the wave case"}),
         "sea_weight": (sea, constants.sea_state_weights, {"units": "1", "long_name": "weight of the sea state"}),
         "significant_height": (sea, constants.sea_state_heights, {"units": "m", "long_name": "H_s of the sea state"}),
         "zero_crossing_period": (sea, constants.sea_state_periods, {"units": "s", "long_name": "T_z of the sea state"}),
         "effective_wave_height": (sea, v["tables"].heights, {"units": "m", "long_name": "h_eff: effective wave (lambda = L)"}),
         "speed": (speed, np.array([s for _, s in v["cases"]]), {"units": "m/s", "long_name": "ship speed of the case"}),
         "encounter_frequency": (speed, np.abs(v["rates"]), {"units": "rad/s", "long_name": "encounter frequency on lambda = L"}),
-        "c2_case": (speed, v["c2_case"], {"units": "1", "long_name": "C2h / C2f of the speed case"}),
+        "c2_case": (speed, v["c2_case"], {"units": "1", "long_name": "C2h / C2f of the speed case (undetermined "
+                                                                     "rolls counted as within the limit)"}),
+        "c2_case_upper": (speed, v["c2_case_upper"], {"units": "1", "long_name": "C2h / C2f with the undetermined rolls "
+                                                                                 "counted as exceeding the limit"}),
         "largest_roll": (sea + speed, np.degrees(v["largest"]), {"units": "deg", "long_name": "largest roll angle (inf: capsize)"}),
-        "exceeds": (sea + speed, v["exceeds"], {"units": "1", "long_name": "roll beyond the limit or capsize"}),
+        "exceeds": (sea + speed, v["exceeds"], {"units": "1", "long_name": "roll beyond the limit or capsize (1) or "
+                                                                           "not (0); NaN: undetermined"}),
+        "roll_determined": (sea + speed, v["roll_determined"], {"long_name": "the roll's outcome is known (it did not "
+                                                                              "reach the end of a GZ table cut short)"}),
     }
     coords = {"wave_case": np.arange(1, constants.case_weights.size + 1),
               "sea_state": np.arange(1, constants.sea_state_weights.size + 1),
@@ -294,6 +365,8 @@ def _dataset(v: dict, ship: HullShip, constants: ParametricRollLevel2Constants) 
         "ikeda_outside_ranges": ", ".join(v["outside"]) or "none",
         "kg_shift_from_tables": v["shift"],
         "problems": "; ".join(problems) or "none",
+        "undetermined": v["undetermined"],
+        "verdict_note": v["verdict_note"],
     })
 
 
@@ -362,7 +435,7 @@ def level2_against_kg(ship: HullShip, kgs, service_speed: float, *, bilge_keel_l
         raise ShiprollInputError(f"kgs: expected at least 2 increasing heights of G [m], received {kgs.tolist()}")
     constants = constants or load_parametric_roll_level2_constants()
     tables = tables or level2_tables(ship, constants, progress)
-    c1, c2, vulnerable = (np.full(kgs.size, np.nan) for _ in range(3))
+    c1, c1_upper, c2, c2_upper, vulnerable = (np.full(kgs.size, np.nan) for _ in range(5))
     with warnings.catch_warnings(record=True) as caught:  # the same warning at every KG: said once below
         warnings.simplefilter("always")
         for i, kg in enumerate(kgs):
@@ -372,20 +445,27 @@ def level2_against_kg(ship: HullShip, kgs, service_speed: float, *, bilge_keel_l
                                     damping_ratio=damping_ratio, constants=constants)
             except ShiprollInputError:
                 continue  # GM <= 0 at this KG
-            c1[i], c2[i], vulnerable[i] = float(ds["c1"]), float(ds["c2"]), float(bool(ds["vulnerable"]))
+            c1[i], c1_upper[i], c2[i], c2_upper[i] = (float(ds[k]) for k in ("c1", "c1_upper", "c2", "c2_upper"))
+            vulnerable[i] = float(ds["vulnerable"])
     for message in dict.fromkeys(str(w.message) for w in caught):
         warn(message)
     hits = np.flatnonzero(vulnerable == 1.0)
+    open_kgs = kgs[vulnerable == -1.0]
     kg_coord = coordinate(kgs, "kg", "height of G above the baseline", "m")
     return xr.Dataset(
-        {"c1": ("kg", c1, {"units": "1", "long_name": "C1"}), "c2": ("kg", c2, {"units": "1", "long_name": "C2"}),
-         "vulnerable": ("kg", vulnerable, {"units": "1", "long_name": "vulnerable at Level 2 (1) or not (0); NaN where GM <= 0"})},
+        {"c1": ("kg", c1, {"units": "1", "long_name": "C1 (undetermined wave cases counted as passing)"}),
+         "c1_upper": ("kg", c1_upper, {"units": "1", "long_name": "C1 with the undetermined wave cases counted as failing"}),
+         "c2": ("kg", c2, {"units": "1", "long_name": "C2 (undetermined rolls counted as within the limit)"}),
+         "c2_upper": ("kg", c2_upper, {"units": "1", "long_name": "C2 with the undetermined rolls counted as exceeding"}),
+         "vulnerable": ("kg", vulnerable, {"units": "1", "long_name": "vulnerable at Level 2 (1) or not (0); -1 "
+                                                                      "undetermined; NaN where GM <= 0"})},
         coords={"kg": kg_coord},
         attrs={**provenance("sgisc_parametric_roll_level2_against_kg",
                             {"ship": ship.name, "service_speed": service_speed, "damping_ratio": damping_ratio},
                             {"constants_file": constants.path}),
                "criteria": constants.document, "r_pr1": constants.r_pr1, "r_pr2": constants.r_pr2,
                "critical_kg": float(kgs[hits[0]]) if hits.size else math.nan,
+               "undetermined_kgs": ", ".join(f"{k:g} m" for k in open_kgs) or "none",
                "tables_kg": tables.kg})
 
 

@@ -41,11 +41,11 @@ from shiproll import __version__
 from shiproll.descriptions.coupled import HULL_KINDS, TANK_KINDS, ModelFile
 from shiproll.descriptions.sweep import GM_KEY, TANK_DESIGN_KEYS, TANK_PRESENT_KEY, SweepConfig
 from shiproll.descriptions.tank import check_tank_fits, check_tank_mass
-from shiproll.errors import ShiprollInputError
+from shiproll.errors import ShiprollInputError, warn
 from shiproll.models.hydrostatics import hydrostatics
 from shiproll.studies.coupled import STATE_NAMES, hydrodynamic_table, resolve_model, stability_map
 from shiproll.studies.coupled_design import resolved_with, ship_room, tank_design, with_tank_design, without_tank
-from shiproll.studies.provenance import coordinate
+from shiproll.studies.provenance import coordinate, library_versions
 
 STORE_KIND = "shiproll sweep"
 MAP_DIMS = ("wave_amplitude", "frequency_ratio")
@@ -411,7 +411,8 @@ def _template(config: SweepConfig, tasks) -> xr.Dataset:
                         {"long_name": "task number (the order the product runs in)"})
     ds["state"].attrs.update({"flag_values": np.arange(-1, 4, dtype=np.int8),
                               "flag_meanings": "not_computed " + " ".join(STATE_NAMES)})
-    ds.attrs = {"shiproll_store": STORE_KIND, "shiproll_version": __version__, "sweep_config_digest": config.digest,
+    ds.attrs = {"shiproll_store": STORE_KIND, "shiproll_version": __version__, "library_versions": library_versions(),
+                "sweep_config_digest": config.digest,
                 "sweep_config": config.text, "sweep_config_path": str(config.path), "sweep_model": config.source,
                 "sweep_model_tables": json.dumps(config.model_data, sort_keys=True),
                 "sweep_parameters": json.dumps(list(config.keys)), "method": config.method, "tasks": len(tasks),
@@ -458,7 +459,20 @@ def check_store(store, config: SweepConfig, resume: bool) -> bool:
         raise ShiprollInputError(
             f"--resume: {store} was written by another sweep config (digest {attrs.get('sweep_config_digest', '?')[:12]}, "
             f"this config {config.digest[:12]}); resume with the config it was started with, or give another --out")
+    _warn_on_other_libraries(store, attrs.get("library_versions"))
     return True
+
+
+def _warn_on_other_libraries(store: Path, recorded: str | None) -> None:
+    """A resume on other numpy, scipy, numba ... versions than the store's first run gives correct maps
+    that may differ in their last bits from the others: said on stderr, the store records the first run's."""
+    if not recorded:
+        return
+    then, now = json.loads(recorded), json.loads(library_versions())
+    changed = [f"{k} {then[k]} -> {now[k]}" for k in sorted(set(then) & set(now)) if then[k] != now[k]]
+    if changed:
+        warn(f"--resume: {store} was started with other library versions ({', '.join(changed)}); the maps computed "
+             "now may differ from the stored ones in their last bits (the store is no longer one run's bits)")
 
 
 def _create(store: Path, config: SweepConfig, tasks) -> None:

@@ -12,9 +12,9 @@ from shiproll.interfaces.cli._common import (FLOAT, _emit_dataset, _finite, _pos
 from shiproll.interfaces.cli.hull import HULL_PRESET_KINDS, _hull_input, _loading_values
 
 # what --json prints first (the rest of the Dataset follows)
-SUMMARY = ("delta_gm1", "gm", "ratio", "r_pr", "method", "vulnerable", "length", "breadth", "draft", "depth",
+SUMMARY = ("delta_gm1", "gm", "ratio", "r_pr", "method", "verdict", "vulnerable", "length", "breadth", "draft", "depth",
            "full_load_draft", "d_h", "d_l", "reserve_ratio", "midship_coefficient", "bilge_keel_area", "gm_max", "gm_min")
-SUMMARY_LEVEL2 = ("c1", "c2", "r_pr1", "r_pr2", "vulnerable", "kg", "gm", "r_pr", "roll_period", "service_speed",
+SUMMARY_LEVEL2 = ("c1", "c1_upper", "c2", "c2_upper", "r_pr1", "r_pr2", "verdict", "vulnerable", "kg", "gm", "r_pr", "roll_period", "service_speed",
                   "roll_damping_linear", "roll_damping_quadratic", "roll_damping_cubic")
 KNOT = 1852.0 / 3600.0  # m/s
 
