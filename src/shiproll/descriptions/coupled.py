@@ -286,7 +286,7 @@ def model_from_mapping(data: dict, path: Path) -> ModelFile:
         if "pitch_radius_of_gyration" not in m:
             raise ShiprollInputError(f"{source}: missing key 'pitch_radius_of_gyration'")
         extra = {k: m[k] for k in ("pitch_radius_of_gyration", "hydrodynamics", "cubic_roll_damping") if k in m}
-        base = ship_from_mapping({k: v for k, v in m.items() if k not in extra}, source, path.parent)
+        base = ship_from_mapping({k: v for k, v in m.items() if k not in extra}, source, path.parent, default_name=path.stem)
         hydro = extra.get("hydrodynamics")
         if hydro is not None and not isinstance(hydro, str):
             raise ShiprollInputError(f"{source}: hydrodynamics: expected the path of a NetCDF table, received {hydro!r}")

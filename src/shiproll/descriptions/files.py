@@ -23,6 +23,18 @@ Sections of a study file (all optional, unknown sections and keys are errors):
              duct_height, fluid_height, length, reservoir_height [m], fluid_density [kg/m^3],
              damping_ratio [-], duct_height_above_roll_axis [m], longitudinal_position [m],
              name, source  (see shiproll.descriptions.tank)
+
+A hull file (the [ship]'s ``hull``, the CLI's ``--hull`` and the hull commands' FILE) has one section:
+
+[hull]       offsets (CSV path: x, z, y [m]) | preset ("box", "wigley", "trawler") | form ("trawler":
+             the form generator shiproll.descriptions.hull.trawler_like_hull, with these keys, each
+             optional, default the bundled hull's: length [m], breadth [m], depth [m],
+             shoulder_height [m], transom_height [m], transom_breadth_ratio [-], flare_height [m],
+             flare_width [m], flare_angle_deg, bow_flare_angle_deg, stern_flare_angle_deg, stations [-];
+             docs/theory.md section 10.2); draft [m] (amidships, below the depth) | displacement [kg];
+             kg [m]; density [kg/m^3]; trim_deg (bow down); name (the hull's name in results)
+
+A [ship]'s ``name`` titles figures and reports; without one they take the file's name.
 """
 
 import csv
@@ -178,7 +190,9 @@ def hull_loading_file(path, source: str | None = None) -> HullLoading:
     return hull_loading_from_mapping(data["hull"], f"{path} [hull]", path.parent, hull_preset)
 
 
-def ship_from_mapping(m: dict, source: str, base_dir: Path = Path("."), replaced: tuple = ()) -> RollShip | HullShip:
+def ship_from_mapping(m: dict, source: str, base_dir: Path = Path("."), replaced: tuple = (),
+                      default_name: str = "ship") -> RollShip | HullShip:
+    """A [ship] table; its ``name`` (else ``default_name``, the file's name) titles figures and reports."""
     if "hull" in m:
         if not isinstance(m["hull"], str):
             raise ShiprollInputError(f"{source}: hull: expected the path of a [hull] TOML file, received {m['hull']!r}")
@@ -187,7 +201,7 @@ def ship_from_mapping(m: dict, source: str, base_dir: Path = Path("."), replaced
                 raise ShiprollInputError(f"{source}: {key}: comes from the hull {m['hull']!r}; remove it (or remove hull)")
         path = base_dir / m["hull"]
         rest = {k: v for k, v in m.items() if k not in ("hull", "name")}
-        name = m.get("name", "ship")
+        name = m.get("name", default_name)
         if not isinstance(name, str):
             raise ShiprollInputError(f"{source}: name: expected text, received {name!r}")
         return HullShip(hull_loading_file(path, f"{source}: hull"), path, rest, name, replaced)
@@ -202,7 +216,7 @@ def ship_from_mapping(m: dict, source: str, base_dir: Path = Path("."), replaced
         if key not in m:
             raise ShiprollInputError(f"{source}: missing key {key!r}")
     kwargs = {k: v for k, v in m.items() if k not in ("gz_table",)}
-    name = kwargs.pop("name", "ship")
+    name = kwargs.pop("name", default_name)
     if not isinstance(name, str):
         raise ShiprollInputError(f"{source}: name: expected text, received {name!r}")
     return RollShip.from_particulars(**kwargs, gz_table=table, name=name, source=source)
@@ -257,7 +271,7 @@ def load_study(path, hull_file=None) -> StudyFile:
         data = {k: v for k, v in data.items() if k != "parametric"}
         data["ship"] = {k: v for k, v in ship.items() if k not in FROM_HULL} | {"hull": str(Path(hull_file).resolve())}
     if (m := _section(data, "ship", path)) is not None:
-        out["ship"] = ship_from_mapping(m, f"{path} [ship]", path.parent, replaced)
+        out["ship"] = ship_from_mapping(m, f"{path} [ship]", path.parent, replaced, default_name=path.stem)
     if (m := _section(data, "waves", path)) is not None:
         out["waves"] = waves_from_mapping(m, f"{path} [waves]")
     if (m := _section(data, "parametric", path)) is not None:

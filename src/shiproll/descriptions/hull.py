@@ -3,12 +3,12 @@ top as (z [m] above the baseline, half-breadth y [m] >= 0), port-starboard symme
 
 import csv
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from shiproll.descriptions._checks import exactly_one, no_unknown_keys, number
+from shiproll.descriptions._checks import exactly_one, integer, no_unknown_keys, number
 from shiproll.descriptions.constants import SEA_WATER_DENSITY
 from shiproll.errors import ShiprollInputError, warn
 
@@ -77,6 +77,15 @@ class HullOffsets:
         return float(np.interp(z, zs, ys))
 
 
+def same_offsets(a: HullOffsets, b: HullOffsets, tolerance: float = 1e-9) -> bool:
+    """Whether two hulls have the same stations and sections, point for point within ``tolerance``
+    [m] (their names aside): an exported copy of a hull is the same hull."""
+    if a.stations.shape != b.stations.shape or not np.allclose(a.stations, b.stations, rtol=0, atol=tolerance):
+        return False
+    return all(za.shape == zb.shape and np.allclose(za, zb, rtol=0, atol=tolerance)
+               and np.allclose(ya, yb, rtol=0, atol=tolerance) for (za, ya), (zb, yb) in zip(a.sections, b.sections))
+
+
 def read_offsets(path, name: str | None = None) -> HullOffsets:
     """Offsets CSV in long format with a header ``x,z,y``; one row per point, stations in any
     order, each section bottom to top."""
@@ -128,61 +137,126 @@ def wigley_hull(length: float, breadth: float, draft: float, depth: float | None
     return HullOffsets(x, tuple(sections), name=f"Wigley {length:g} x {breadth:g} x {draft:g} m", source="analytic Wigley")
 
 
-def trawler_like_hull(stations: int = 41, points_below: int = 56, points_above: int = 20) -> HullOffsets:
-    """shiproll's representative transom-stern trawler-like hull with bow and stern flare.
+# The parameters of the trawler-like form (:func:`trawler_like_hull`): key -> (bundled value, unit,
+# what it is). A [hull] table with ``form = "trawler"`` takes each as a key (shiproll.descriptions.files).
+TRAWLER_FORM = {
+    "length": (21.0, "m", "from the transom (aft perpendicular, x = 0) to the stem"),
+    "breadth": (6.2, "m", "of the underwater body amidships (the flare adds to it above the flare height)"),
+    "depth": (4.2, "m", "deck edge above the baseline"),
+    "shoulder_height": (2.6, "m", "where the rounded underwater sections turn into the vertical side"),
+    "transom_height": (1.5, "m", "keel height at the transom (the keel rises from 0.3 L aft to it)"),
+    "transom_breadth_ratio": (0.80, "-", "breadth at the transom / breadth amidships"),
+    "flare_height": (1.8, "m", "height about which the side turns from vertical to its flare angle"),
+    "flare_width": (0.3, "m", "height over which that turn is spread (about 3 of them)"),
+    "flare_angle_deg": (2.0, "deg", "flare angle of the side amidships"),
+    "bow_flare_angle_deg": (40.0, "deg", "flare angle at the stem, rising from amidships as (xi - 0.45)^2"),
+    "stern_flare_angle_deg": (17.0, "deg", "flare angle at the transom, falling linearly to the midship angle at 0.25 L"),
+    "stations": (41, "-", "number of stations, evenly spaced"),
+}
+MAX_FLARE_DEG = 80.0
+
+
+def check_trawler_form(params: dict, source: str) -> dict:
+    """The trawler-like form's parameters (:data:`TRAWLER_FORM`), each checked and completed by its
+    bundled value; one-line errors naming ``source`` and the key."""
+    unknown = sorted(set(params) - set(TRAWLER_FORM))
+    if unknown:
+        raise ShiprollInputError(f"{source}: unknown parameter {unknown[0]!r} of the trawler-like form; expected one of "
+                                 f"{sorted(TRAWLER_FORM)}")
+    p = {key: params.get(key, default) for key, (default, _, _) in TRAWLER_FORM.items()}
+    p["stations"] = integer(p["stations"], "stations", source, ge=5)
+    for key in ("length", "breadth", "depth", "flare_width"):
+        p[key] = number(p[key], key, source, gt=0)
+    for key in ("shoulder_height", "transom_height", "flare_height"):
+        p[key] = number(p[key], key, source, ge=0)
+    # heights in order from the keel up: the transom's keel, the shoulder, the deck edge
+    for low, high in (("transom_height", "shoulder_height"), ("shoulder_height", "depth"), ("flare_height", "depth")):
+        if not p[low] < p[high]:
+            raise ShiprollInputError(f"{source}: {low}: expected below {high} = {p[high]:g} m, received {p[low]:g} m "
+                                     f"(change {low} together with {high})")
+    p["transom_breadth_ratio"] = number(p["transom_breadth_ratio"], "transom_breadth_ratio", source, gt=0, le=1)
+    for key in ("flare_angle_deg", "bow_flare_angle_deg", "stern_flare_angle_deg"):
+        p[key] = number(p[key], key, source, ge=0, lt=MAX_FLARE_DEG)
+    return p
+
+
+def trawler_like_hull(stations: int = 41, points_below: int = 56, points_above: int = 20, *, name: str | None = None,
+                      **form) -> HullOffsets:
+    """shiproll's representative transom-stern trawler-like hull with bow and stern flare, or with
+    ``form`` parameters (:data:`TRAWLER_FORM`) another hull of the same family.
 
     REPRESENTATIVE ONLY: not the vessel TS of Neves et al. (2007), whose offsets are not public
-    (docs/theory.md section 10.2). Fully specified here (lengths in m, xi = x / L):
+    (docs/theory.md section 10.2). Fully specified here (lengths in m, xi = x / L; the bundled values
+    of the parameters, each a keyword of ``form``, in brackets):
 
-    - L = 21.0 (aft perpendicular at the transom, x = 0, to the stem), B = 6.2, depth D = 4.2;
-    - keel: straight (z = 0) forward of xi = 0.3, rising linearly aft to z = 1.5 at the transom;
-    - breadth factor f: 0.80 at the transom, rising as a sine to 1 at xi = 0.35, 1 to xi = 0.55,
-      then cos(pi/2 (xi - 0.55)/0.45)^0.8 to 0 at the stem;
+    - ``length`` L (21.0, the aft perpendicular at the transom, x = 0, to the stem), ``breadth`` B
+      (6.2), ``depth`` D (4.2);
+    - keel: straight (z = 0) forward of xi = 0.3, rising linearly aft to z = ``transom_height`` (1.5)
+      at the transom;
+    - breadth factor f: r = ``transom_breadth_ratio`` (0.80) at the transom, rising as a sine to 1 at
+      xi = 0.35, 1 to xi = 0.55, then cos(pi/2 (xi - 0.55)/0.45)^0.8 to 0 at the stem;
     - underwater body: y0 = (B/2) f [b0 + (1 - b0) (1 - u^p)^(1/p)], u = (T_s - z)/(T_s - z_keel) below
-      the shoulder T_s = 2.6 (vertical side above it), with the flat of bottom b0 = 0.6 (1 - xi/0.3)
-      aft of xi = 0.3 (the transom's flat bottom) and p = 2.5 aft of xi = 0.6 falling linearly to 1.3
-      at the stem (V-shaped bow sections);
+      the shoulder T_s = ``shoulder_height`` (2.6; vertical side above it), with the flat of bottom
+      b0 = 0.6 (1 - xi/0.3) aft of xi = 0.3 (the transom's flat bottom) and p = 2.5 aft of xi = 0.6
+      falling linearly to 1.3 at the stem (V-shaped bow sections);
     - flare, added to y0 and smooth at every height: tan(beta) w ln(1 + exp((z - z_f)/w)) with
-      z_f = 1.8, w = 0.3 (the side's slope turns from vertical to beta between about 1.5 and 2.4),
-      beta = 2 deg + 38 deg max(0, (xi - 0.45)/0.55)^2 + 15 deg max(0, 1 - xi/0.25), tapered to zero
-      over the last 8 % of the length so that the stem stays sharp: nearly wall-sided amidships,
-      strong bow flare, flared stern.
+      z_f = ``flare_height`` (1.8), w = ``flare_width`` (0.3; the side's slope turns from vertical to
+      beta between about z_f - w and z_f + 2 w), beta = b_m + (b_b - b_m) max(0, (xi - 0.45)/0.55)^2
+      + (b_s - b_m) max(0, 1 - xi/0.25) with b_m = ``flare_angle_deg`` (2), b_b =
+      ``bow_flare_angle_deg`` (40) and b_s = ``stern_flare_angle_deg`` (17), tapered to zero over the
+      last 8 % of the length so that the stem stays sharp: nearly wall-sided amidships, strong bow
+      flare, flared stern.
 
-    The sides are smooth (no knuckle) about the loaded draft: the shoulder of y0 is 0.45 m above it
+    Every length parameter scaled by one factor k (L, B, D, T_s, the transom and flare heights, w)
+    gives the hull scaled by k: the shape is written in xi, u and (z - z_f)/w. The sides are smooth
+    (no knuckle) about the loaded draft of the default ship: the shoulder of y0 is 0.45 m above it
     and the flare is a smooth function of z, so the waterplane has derivatives over the heave and
     pitch range of the restoring model (tested over +-0.3 m). In a deep trough the waterline also
     reaches the bilge of the aft sections, whose flat bottom rises to the transom: there the
-    waterplane changes quickly, a real feature of a transom stern, not a knuckle of the offsets. Sections are sampled every 5 cm or so (``points_below`` up to the shoulder,
-    ``points_above`` from there to the deck). The loading of the default ship
-    (``data/trawler_hull.toml``) and its numbers are in docs/theory.md section 10.2.
+    waterplane changes quickly, a real feature of a transom stern, not a knuckle of the offsets.
+    Sections are sampled every 5 cm or so (``points_below`` up to the shoulder, ``points_above`` from
+    there to the deck) at ``stations`` evenly spaced stations (41). The loading of the default ship
+    (``data/trawler_hull.toml``) and its numbers are in docs/theory.md section 10.2; a [hull] table
+    takes the parameters as keys (``form = "trawler"``, shiproll.descriptions.files).
     """
-    length, breadth, depth, shoulder, flare_z, flare_w = 21.0, 6.2, 4.2, 2.6, 1.8, 0.3
-    x = np.linspace(0.0, length, stations)
+    p = check_trawler_form({"stations": stations, **form}, "trawler-like form")
+    length, breadth, depth, shoulder = p["length"], p["breadth"], p["depth"], p["shoulder_height"]
+    flare_z, flare_w, keel_aft, ratio = p["flare_height"], p["flare_width"], p["transom_height"], p["transom_breadth_ratio"]
+    mid, bow, stern = p["flare_angle_deg"], p["bow_flare_angle_deg"], p["stern_flare_angle_deg"]
+    x = np.linspace(0.0, length, p["stations"])
     x[-1] = length * (1 - 1e-3)  # the stem station keeps a sliver of breadth
     sections = []
     for xs in x:
         xi = xs / length
-        z_keel = 1.5 * max(0.0, 1.0 - xi / 0.3)
+        z_keel = keel_aft * max(0.0, 1.0 - xi / 0.3)
         if xi < 0.35:
-            f = 0.80 + 0.20 * np.sin(0.5 * np.pi * xi / 0.35)
+            # 1 - r to 12 digits: the bundled r = 0.80 gives the form's 0.20 exactly (the bundled hull bit for bit)
+            f = ratio + round(1.0 - ratio, 12) * np.sin(0.5 * np.pi * xi / 0.35)
         elif xi <= 0.55:
             f = 1.0
         else:
             f = np.cos(0.5 * np.pi * (xi - 0.55) / 0.45) ** 0.8
         b0 = 0.6 * max(0.0, 1.0 - xi / 0.3)
-        p = 2.5 if xi <= 0.6 else 2.5 - 1.2 * (xi - 0.6) / 0.4
-        beta = np.radians(2.0 + 38.0 * max(0.0, (xi - 0.45) / 0.55) ** 2 + 15.0 * max(0.0, 1.0 - xi / 0.25))
+        exponent = 2.5 if xi <= 0.6 else 2.5 - 1.2 * (xi - 0.6) / 0.4
+        beta = np.radians(mid + (bow - mid) * max(0.0, (xi - 0.45) / 0.55) ** 2 + (stern - mid) * max(0.0, 1.0 - xi / 0.25))
         taper = min(1.0, (1.0 - xi) / 0.08)
         z = np.concatenate([np.linspace(z_keel, shoulder, points_below), np.linspace(shoulder, depth, points_above + 1)[1:]])
         u = np.clip((shoulder - z) / (shoulder - z_keel), 0.0, 1.0)
-        y = 0.5 * breadth * f * (b0 + (1 - b0) * np.clip(1 - u**p, 0, 1) ** (1 / p))
+        y = 0.5 * breadth * f * (b0 + (1 - b0) * np.clip(1 - u**exponent, 0, 1) ** (1 / exponent))
         y += taper * np.tan(beta) * flare_w * np.logaddexp(0.0, (z - flare_z) / flare_w)
         sections.append((z, y))
-    return HullOffsets(x, tuple(sections), name="trawler-like hull (representative, not the TS of Neves et al. 2007)",
-                       source="shiproll.descriptions.hull.trawler_like_hull")
+    changed = [f"{key} {p[key]:g}{'' if unit == '-' else ' ' + unit}" for key, (default, unit, _) in TRAWLER_FORM.items()
+               if p[key] != default]
+    if name is None:
+        name = ("trawler-like hull (representative, not the TS of Neves et al. 2007)" if not changed
+                else "trawler-like form, " + ", ".join(changed))
+    return HullOffsets(x, tuple(sections), name=name, source="shiproll.descriptions.hull.trawler_like_hull")
 
 
-HULL_KEYS = {"offsets", "preset", "draft", "displacement", "kg", "trim_deg", "density", "name"}
+# hull forms with parameters ([hull] form = ...): name -> (generator, the check of its parameters)
+FORM_GENERATORS = {"trawler": (trawler_like_hull, check_trawler_form)}
+HULL_KEYS = {"offsets", "preset", "form", "draft", "displacement", "kg", "trim_deg", "density", "name"}
+FORM_KEYS = set(TRAWLER_FORM)
 
 
 @dataclass(frozen=True)
@@ -198,18 +272,47 @@ class HullLoading:
     trim: float = 0.0
 
 
+def _form_offsets(m: dict, source: str, name: str | None) -> HullOffsets:
+    """The offsets of ``form = "..."`` with the form's parameters given in the table."""
+    form = m["form"]
+    if form not in FORM_GENERATORS:
+        raise ShiprollInputError(f"{source}: form: expected one of {', '.join(map(repr, FORM_GENERATORS))}, received "
+                                 f"{form!r} (the box and wigley hulls are presets: preset = \"box\")")
+    generator, check = FORM_GENERATORS[form]
+    return generator(name=name, **check({k: m[k] for k in FORM_KEYS if k in m}, source))
+
+
 def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loader) -> HullLoading:
-    """A [hull] table: ``offsets`` (CSV path) or ``preset``; ``draft`` or ``displacement``; ``kg``."""
-    no_unknown_keys(m, HULL_KEYS, source)
-    which = exactly_one(m, ("offsets", "preset"), source)
+    """A [hull] table: ``offsets`` (CSV path), ``preset`` or ``form`` (a form generator with its
+    parameters as keys, :data:`TRAWLER_FORM`); ``draft`` or ``displacement``; ``kg``; optionally
+    ``density``, ``trim_deg`` and ``name`` (the hull's name in results and figures)."""
+    no_unknown_keys(m, HULL_KEYS | FORM_KEYS, source)
+    which = exactly_one(m, ("offsets", "preset", "form"), source)
     if not isinstance(m[which], str):
         raise ShiprollInputError(f"{source}: {which}: expected text, received {m[which]!r}")
-    offsets = read_offsets(base_dir / m["offsets"]) if which == "offsets" else preset_loader(m["preset"])
+    if which != "form" and (params := sorted(FORM_KEYS & set(m))):
+        raise ShiprollInputError(f"{source}: {params[0]}: a parameter of a hull form; give form = \"trawler\" instead of "
+                                 f"{which}, or remove {params[0]}")
+    name = m.get("name")
+    if name is not None and not isinstance(name, str):
+        raise ShiprollInputError(f"{source}: name: expected text, received {name!r}")
+    if which == "offsets":
+        offsets = read_offsets(base_dir / m["offsets"], name)
+    elif which == "form":
+        offsets = _form_offsets(m, source, name)
+    else:
+        offsets = preset_loader(m["preset"])
+        if name is not None:
+            offsets = replace(offsets, name=name)
     load = exactly_one(m, ("draft", "displacement"), source)
     if "kg" not in m:
         raise ShiprollInputError(f"{source}: missing key 'kg'")
+    draft = number(m["draft"], "draft", source, gt=0) if load == "draft" else None
+    if draft is not None and draft >= offsets.depth:
+        raise ShiprollInputError(f"{source}: draft: expected less than the depth {offsets.depth:g} m of the hull "
+                                 f"(its lowest deck edge), received {draft:g}")
     return HullLoading(offsets, number(m["kg"], "kg", source),
-                       draft=number(m["draft"], "draft", source, gt=0) if load == "draft" else None,
+                       draft=draft,
                        displacement=number(m["displacement"], "displacement", source, gt=0) if load == "displacement" else None,
                        density=number(m.get("density", SEA_WATER_DENSITY), "density", source, gt=0),
                        trim=math.radians(number(m.get("trim_deg", 0.0), "trim_deg", source, gt=-20, lt=20)))
