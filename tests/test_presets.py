@@ -62,7 +62,7 @@ def test_presets_list_json_and_text(capsys):
     assert code == 0 and set(entries) == set(PRESET_REGISTRY)
     assert entries["trawler-tank"]["kind"] == SHIP_TANK and "tank rao" in entries["trawler-tank"]["commands"]
     assert "tank info" in entries["omae2011"]["commands"] and "tank rao" not in entries["omae2011"]["commands"]
-    assert entries["trawler"]["exports"] == ["trawler.toml", "trawler_hull.toml"]
+    assert entries["trawler"]["exports"] == ["trawler.toml", "trawler_hull.toml", "trawler_hull.csv"]
     code, out, _ = run(capsys, "presets", "list")
     assert code == 0 and all(name in out for name in PRESET_REGISTRY)
     code, out, _ = run(capsys, "presets", "list", "--kind", "tank", "--json")
@@ -71,7 +71,8 @@ def test_presets_list_json_and_text(capsys):
 
 def test_export_study_writes_its_hull_and_loads_from_there(capsys, tmp_path):
     code, out, _ = run(capsys, "presets", "export", "trawler", tmp_path / "mine", "--json")
-    assert code == 0 and {p.name for p in (tmp_path / "mine").iterdir()} == {"trawler.toml", "trawler_hull.toml"}
+    assert code == 0 and {p.name for p in (tmp_path / "mine").iterdir()} == {"trawler.toml", "trawler_hull.toml",
+                                                                              "trawler_hull.csv"}
     raw = load_study(tmp_path / "mine" / "trawler.toml")
     assert isinstance(raw.ship, HullShip) and raw.ship.hull_file.parent == tmp_path / "mine"
     mine, bundled = resolve_study(raw), resolve_study(load_study(preset_path("trawler")))
@@ -106,7 +107,8 @@ def test_export_refuses_to_overwrite(capsys, tmp_path):
     assert run(capsys, "presets", "export", "trawler", tmp_path)[0] == 0
     # the ship + tank study names the same hull: an identical file is kept, the new one written
     code, out, _ = run(capsys, "presets", "export", "trawler-tank", tmp_path, "--json")
-    assert code == 0 and json.loads(out)["already_there"] == [str(tmp_path / "trawler_hull.toml")]
+    assert code == 0 and json.loads(out)["already_there"] == [str(tmp_path / n) for n in ("trawler_hull.toml",
+                                                                                          "trawler_hull.csv")]
     hull = tmp_path / "trawler_hull.toml"
     hull.write_text(hull.read_text() + "# my edit\n")
     (tmp_path / "trawler.toml").unlink()

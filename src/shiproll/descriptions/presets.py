@@ -13,6 +13,7 @@ so that ``--preset trawler`` of those commands is the default ship with its tank
 ``trawler.toml``. A command's preset option names the kinds it takes; a kind decides the registry.
 """
 
+import re
 import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
@@ -233,22 +234,67 @@ def _tank_file(name: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def offsets_csv(offsets, comments) -> str:
+    """An offsets CSV (``read_offsets``'s format: a header x,z,y, one row per point, each section bottom
+    to top) under the ``comments`` lines (without their '#'); numbers as Python writes them, which
+    read back bit for bit, so that the exported hull is the same hull."""
+    lines = [f"# {line}" for line in comments]
+    lines += ["# x: station from the aft perpendicular [m], z: height above the baseline [m], y: half-breadth [m];",
+              "# each section bottom to top.", "x,z,y"]
+    for x, (z, y) in zip(offsets.stations, offsets.sections):
+        lines += [f"{float(x)!r},{float(zi)!r},{float(yi)!r}" for zi, yi in zip(z, y)]
+    return "\n".join(lines) + "\n"
+
+
 def _offsets_file(name: str) -> str:
     offsets = hull_preset(name)
-    lines = [f"# {offsets.name}: the analytic hull preset {name!r} as offsets, exported by shiproll for editing.",
-             "# x: station from the aft perpendicular [m], z: height above the baseline [m], y: half-breadth [m];",
-             "# each section bottom to top. Give the loading by flags (--draft or --displacement, --kg) or in a",
-             "# [hull] TOML file with offsets = \"" + f"{name}.csv" + "\".", "x,z,y"]
-    for x, (z, y) in zip(offsets.stations, offsets.sections):
-        lines += [f"{x:.10g},{zi:.10g},{yi:.10g}" for zi, yi in zip(z, y)]
-    return "\n".join(lines) + "\n"
+    return offsets_csv(offsets, [f"{offsets.name}: the analytic hull preset {name!r} as offsets, exported by shiproll for "
+                                 "editing.", "Give the loading by flags (--draft or --displacement, --kg) or in a [hull] "
+                                 f"TOML file with offsets = \"{name}.csv\"."])
+
+
+_HULL_PRESET_LINE = re.compile(r'^preset\s*=\s*"(?P<name>[^"]+)".*$', re.MULTILINE)
+
+
+def _hull_as_offsets(relative: str, text: str) -> list[tuple[str, str]]:
+    """A bundled [hull] file whose hull is a preset, as exported: the hull written as offsets beside
+    it (``<file>.csv``) and the file naming them instead of the preset, with a note on changing the
+    form's parameters instead; any other file as it is."""
+    hull = tomllib.loads(text).get("hull") if relative.endswith(".toml") else None
+    match = _HULL_PRESET_LINE.search(text, text.find("[hull]")) if isinstance(hull, dict) and "preset" in hull else None
+    if match is None:
+        return [(relative, text)]
+    from shiproll.descriptions.hull import FORM_GENERATORS, TRAWLER_FORM
+
+    form, csv_name = match["name"], str(PurePosixPath(relative).with_suffix(".csv"))
+    offsets = hull_preset(form)
+    header = [f"# Exported by 'shiproll presets export' for editing: the hull is the offsets in {csv_name} (x, z, y in m,",
+              f"# each station bottom to top), the bundled hull preset {form!r} written out; edit them, or replace the",
+              "# offsets line below to build your own hull:"]
+    if form in FORM_GENERATORS:
+        length = TRAWLER_FORM["length"][0]
+        header += ["# - by the form generator shiproll.descriptions.hull.trawler_like_hull with the parameters you change",
+                   "#   (each key optional, the others keep their bundled values: length, breadth, depth, shoulder_height,",
+                   "#   transom_height [m], transom_breadth_ratio, flare_height, flare_width [m], flare_angle_deg,",
+                   "#   bow_flare_angle_deg, stern_flare_angle_deg, stations; docs/theory.md section 10.2), e.g. 10 % longer:",
+                   f'#     form = "{form}"', f"#     length = {1.1 * length:.4g}",
+                   "#   then give the new hull its loading (displacement or draft, and kg);"]
+    header += ["# - or by another offsets file: offsets = \"my_hull.csv\".",
+               "# Your ship's name goes in the [ship] of the study or model file (name = \"...\"): figures and reports",
+               "# take it.", "#"]
+    line = f'offsets = "{csv_name}"   # the bundled hull preset {form!r} as offsets'
+    edited = "\n".join(header) + "\n" + text[:match.start()] + line + text[match.end():]
+    csv = offsets_csv(offsets, [f"{offsets.name}: the hull of {PurePosixPath(relative).name}, exported by shiproll for "
+                                "editing (its loading is in that file)."])
+    return [(relative, edited), (csv_name, csv)]
 
 
 def preset_files(name: str, kind: str | None = None) -> list[tuple[str, str]]:
     """The files that make up preset ``name`` (of ``kind``; None: the first registry's), as (file
     name, text) pairs, the preset's own file first: a bundled file and every file it names (so that
-    the copy loads from its new folder), a tank as a study file with its [tank] section, an
-    analytic hull form as an offsets CSV."""
+    the copy loads from its new folder), a [hull] file whose hull is a preset with that hull as an
+    offsets CSV beside it (the file then names the offsets), a tank as a study file with its [tank]
+    section, an analytic hull form as an offsets CSV."""
     preset = check_preset(name, KINDS if kind is None else (kind,), "NAME")
     if preset.kind == TANK:
         return [(f"{name}.toml", _tank_file(name))]
@@ -256,4 +302,4 @@ def preset_files(name: str, kind: str | None = None) -> list[tuple[str, str]]:
         return [(f"{name}.csv", _offsets_file(name))]
     names = [preset.file, *_references(preset.file)]
     unique = list(dict.fromkeys(names))
-    return [(n, _data(n).read_text(encoding="utf-8")) for n in unique]
+    return [pair for n in unique for pair in _hull_as_offsets(n, _data(n).read_text(encoding="utf-8"))]
