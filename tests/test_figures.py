@@ -586,7 +586,8 @@ def test_coupled_figures_say_what_they_show():
     for f in figs:
         plt.close(f)
     assert "capsized at t = 280 s" in series and "with tank: stable, the roll decays" in series
-    assert "Figs. 5-6 in kind" in series and "representative ship" in series and "tank fluid angle [deg]" in series
+    assert "Figs. 5-6 in kind" in series and "tank fluid angle [deg]" in series
+    assert "t: heave, roll and pitch" in series and "representative" not in series  # the ship's own name, nothing added
     assert "capsized: 1 of 48 points" in tmap and "numerical failure: 1 of 48 points" in tmap
     assert "steady roll amplitude [deg]" in tmap and "unstable area 0.36 m" in tmap and "no tank" in tmap
     assert "largest Floquet multiplier" in fmap and "Floquet onset" in fmap

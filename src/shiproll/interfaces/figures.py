@@ -903,8 +903,9 @@ _STATE_COLOURS = {2: ("tab:red", "xx", "capsized"), 3: ("0.45", "..", "numerical
 
 
 def _ship_label(name: str) -> str:
-    """The ship's name, said to be representative where the name does not say it already."""
-    return name if "representative" in name else f"{name} (representative ship)"
+    """The ship's name as its file gives it (the bundled ship's says that it is representative; a
+    user's ship is called by its own name, nothing added)."""
+    return str(name).strip() or "ship"
 
 
 def coupled_time_series_figure(datasets, labels=None, title=None):

@@ -1,5 +1,5 @@
-"""The parameter studies of Neves et al. (2007) Figs. 7-11 on a coupled model (in kind: the default
-ship is representative, not the paper's TS), and the quasi-static numbers that explain them.
+"""The parameter studies of Neves et al. (2007) Figs. 7-11 on a coupled model (in kind: on the model's
+own ship, the default one representative, not the paper's TS), and the quasi-static numbers that explain them.
 
 Sets of limits-of-stability maps over (w_e / w4, A_w) (``shiproll.studies.coupled.stability_map``):
 
@@ -163,7 +163,7 @@ def map_set(model: ModelFile, spec: MapSet, ratios, amplitudes, *, method: str =
     fixed = {k: v for k, v in spec.case(spec.values[0]).items() if k != name and v is not None}
     out.attrs = provenance("neves2007_limits_of_stability", {**_inputs(maps[0]), "set": spec.name, **fixed},
                            _settings(maps[0]))
-    out.attrs.update({"figure": f"{spec.figure} in kind (representative ship, not the paper's TS)",
+    out.attrs.update({"figure": f"{spec.figure} in kind (on this ship, not the paper's TS)",
                       "parameter": name, "tuning_convention": TUNING_CONVENTION,
                       "fixed": ", ".join(f"{k} = {v:g}" for k, v in fixed.items()) or "none",
                       "tank": "with tank" if spec.with_tank else "without tank",
@@ -302,7 +302,7 @@ def quasi_static_gm(model: ModelFile, ratios, amplitude: float = QUASI_STATIC_AM
 
 
 def neves2007_parameter_studies(model: ModelFile, ratios, amplitudes, *, sets=None, method: str = "time-domain",
-                                integrator: str = "fast", quasi_static_ratios=None, progress=None) -> dict:
+                                integrator: str = "fast", quasi_static_ratios=None, resolved=None, progress=None) -> dict:
     """Every set of :func:`paper_sets` (or ``sets``) on ``model``, the table of unstable areas and the
     quasi-static explanation at Fn 0.30.
 
@@ -311,11 +311,11 @@ def neves2007_parameter_studies(model: ModelFile, ratios, amplitudes, *, sets=No
     dict of str to xarray.Dataset
         ``fig7`` ... ``fig11`` (:func:`map_set`), ``unstable_areas`` (:func:`unstable_areas`) and
         ``quasi_static`` (:func:`quasi_static_gm` along ``quasi_static_ratios``, default ``ratios``).
-        ``progress(done, total)`` counts the maps.
+        ``progress(done, total)`` counts the maps; ``resolved``: ``resolve_model(model)`` if already computed.
     """
     sets = paper_sets() if sets is None else tuple(sets)
     room = ship_room(model)
-    resolved = resolve_model(model)
+    resolved = resolved or resolve_model(model)
     total = sum(len(s.values) for s in sets)
     done = [0]
 
