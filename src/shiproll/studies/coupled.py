@@ -74,10 +74,11 @@ class CoupledModel:
         return self.kind in HULL_KINDS
 
 
-def resolve_model(model: ModelFile, table: xr.Dataset | None = None) -> CoupledModel:
+def resolve_model(model: ModelFile, table: xr.Dataset | None = None, *, progress=None, notify=None) -> CoupledModel:
     """The runnable model of a model file: hydrostatics, GZ and restoring from the hull, the
     hydrodynamic table (``table`` if given, else the file's, else :func:`_hull_table`), the capsize
-    angle (the run's, else the hull's angle of vanishing stability)."""
+    angle (the run's, else the hull's angle of vanishing stability). ``progress`` and ``notify``
+    report a Capytaine run for the table (``shiproll.studies.hydrodynamics.capytaine_coefficients``)."""
     from shiproll.studies.hydrodynamics import radiation_table
     from shiproll.studies.hull import vanishing_angle
     from shiproll.studies.ship import roll_ship
@@ -95,7 +96,7 @@ def resolve_model(model: ModelFile, table: xr.Dataset | None = None) -> CoupledM
     roll = roll_ship(ship.ship)
     statics = hydrostatics(loading.offsets, loading.kg, loading.draft, loading.displacement, loading.density, loading.trim)
     if table is None:
-        table = hydrodynamic_table(model, statics)
+        table = hydrodynamic_table(model, statics, progress=progress, notify=notify)
     vanishing = vanishing_angle(np.degrees(roll.gz_table.heel), roll.gz_table.gz)  # [deg], NaN if GZ never vanishes
     capsize = math.radians(vanishing) if math.isfinite(vanishing) else math.radians(90.0)
     if model.run.capsize_angle is not None:
@@ -113,33 +114,36 @@ def resolve_model(model: ModelFile, table: xr.Dataset | None = None) -> CoupledM
         ship.cubic_roll_damping, loading.offsets.length, name=ship.ship.name)
 
 
-def hydrodynamic_table(model: ModelFile, statics: dict | None = None) -> xr.Dataset:
+def hydrodynamic_table(model: ModelFile, statics: dict | None = None, *, progress=None, notify=None) -> xr.Dataset:
     """The hydrodynamic table of a hull kind's model file: the file's ``hydrodynamics``, else
-    :func:`_hull_table` of its loading (``statics``: its hydrostatics if already computed)."""
+    :func:`_hull_table` of its loading (``statics``: its hydrostatics if already computed;
+    ``progress``, ``notify``: as ``capytaine_coefficients`` takes them, for a Capytaine run)."""
     ship: HullModelShip = model.ship
     if ship.hydrodynamics is not None:
         return _read_table(ship.hydrodynamics, model.path)
     loading = ship.ship.loading
     if statics is None:
         statics = hydrostatics(loading.offsets, loading.kg, loading.draft, loading.displacement, loading.density, loading.trim)
-    return _hull_table(loading, statics)
+    return _hull_table(loading, statics, progress, notify)
 
 
-def _hull_table(loading, statics) -> xr.Dataset:
+def _hull_table(loading, statics, progress=None, notify=None) -> xr.Dataset:
     """The hydrodynamic table of a hull loading: the bundled one for the default ship's loading (the
-    same hull, KG and draft), else computed with Capytaine on the hull (extra ``bem``; cached on disk)
-    at the bundled table's frequencies, headings and panel size."""
+    same offsets, whatever the hull's name or file, KG and draft), else computed with Capytaine on
+    the hull (extra ``bem``; cached on disk) at the bundled table's frequencies, headings and panel size."""
+    from shiproll.descriptions.hull import same_offsets
+    from shiproll.descriptions.presets import hull_preset
     from shiproll.studies import hydrodynamics as hd
 
     bundled = hd.precomputed_trawler()
     inputs = json.loads(bundled.attrs["inputs"])
-    same = (loading.offsets.name == inputs["hull"] and abs(loading.kg - inputs["kg"]) < 1e-6
-            and abs(statics["draft"] - inputs["draft"]) < 1e-6 and loading.density == inputs["density"])
+    same = (abs(loading.kg - inputs["kg"]) < 1e-6 and abs(statics["draft"] - inputs["draft"]) < 1e-6
+            and loading.density == inputs["density"] and same_offsets(loading.offsets, hull_preset("trawler")))
     if same:
         return bundled
     return hd.capytaine_coefficients(loading.offsets, loading.kg, hd.TRAWLER_FREQUENCIES, loading.draft,
                                      loading.displacement, loading.density, hd.TRAWLER_PANEL_SIZE, None,
-                                     hd.TRAWLER_WAVE_FREQUENCIES, hd.TRAWLER_HEADINGS)
+                                     hd.TRAWLER_WAVE_FREQUENCIES, hd.TRAWLER_HEADINGS, progress=progress, notify=notify)
 
 
 def _read_table(path, source) -> xr.Dataset:

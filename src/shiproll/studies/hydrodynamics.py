@@ -21,6 +21,7 @@ import hashlib
 import json
 import math
 import os
+from contextlib import nullcontext
 from importlib.resources import files
 from pathlib import Path
 
@@ -73,7 +74,7 @@ def _shiproll_forces(forces: dict, heading: float) -> np.ndarray:
 def capytaine_coefficients(offsets: HullOffsets, kg: float, frequencies, draft: float | None = None,
                            displacement: float | None = None, density: float = 1025.0, panel_size: float = 0.7,
                            cache_dir: Path | None = None, wave_frequencies=None,
-                           headings=(math.pi, 0.0), lid: bool = True) -> xr.Dataset:
+                           headings=(math.pi, 0.0), lid: bool = True, progress=None, notify=None) -> xr.Dataset:
     """Added mass and radiation damping by Capytaine's BEM, and with ``wave_frequencies`` the
     diffraction and Froude-Krylov forces.
 
@@ -101,6 +102,13 @@ def capytaine_coefficients(offsets: HullOffsets, kg: float, frequencies, draft: 
         Panel the calm waterplane inside the hull (:func:`~shiproll.descriptions.panels.waterplane_lid`)
         so that Capytaine removes the irregular frequencies; False: the hull alone, whose results
         are wrong near the irregular frequencies (for the trawler-like hull from about 2.3 rad/s).
+    progress : callable or None
+        ``progress(label)`` returning a context manager that gives a ``(done, total)`` callback (the
+        CLI's progress on stderr), entered only when Capytaine runs and called after each frequency.
+    notify : callable or None
+        ``notify(message)``, one line each: when Capytaine runs, what it computes, for which hull and
+        loading, and where the result will be cached (before), and that it is cached there (after);
+        when the cache answers, the file it read.
 
     Returns
     -------
@@ -151,9 +159,17 @@ def capytaine_coefficients(offsets: HullOffsets, kg: float, frequencies, draft: 
             digest.update(np.ascontiguousarray(np.round(arr, 12)).tobytes())
     cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     path = cache / f"bem-{digest.hexdigest()[:20]}.nc"
+    loading = f"{offsets.name} at draft {h['draft']:.4g} m, KG {kg:.4g} m"
+    what = "added mass and radiation damping" + (" and the wave diffraction forces" if waves is not None else "")
     if path.exists():
+        if notify is not None:
+            notify(f"{what} of {loading}: read from the cache {path}")
         with xr.open_dataset(path, engine="h5netcdf") as cached:
             return cached.load()
+    solved_at = np.union1d(w, waves[0]) if waves is not None else np.unique(w)
+    if notify is not None:
+        notify(f"computing {what} with Capytaine for {loading} ({len(faces)} panels), {solved_at.size} frequencies: "
+               f"no cached table for this hull and loading; it will be cached in {path}")
     mesh = cpt.Mesh(vertices=verts, faces=_quads(faces), name="wetted hull")
     lid_mesh = cpt.Mesh(vertices=lid_verts, faces=_quads(lid_faces), name="waterplane lid") if lid else None
     body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid_mesh, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, z_g)),
@@ -162,7 +178,12 @@ def capytaine_coefficients(offsets: HullOffsets, kg: float, frequencies, draft: 
     if waves is not None:
         problems += [cpt.DiffractionProblem(body=body, omega=float(om), wave_direction=float(beta), rho=density)
                      for beta in waves[1] for om in waves[0]]
-    results = cpt.BEMSolver().solve_all(problems, progress_bar=False)
+    solver, results = cpt.BEMSolver(), []
+    with (progress(f"Capytaine, {solved_at.size} frequencies") if progress is not None else nullcontext()) as done:
+        for k, omega in enumerate(solved_at, start=1):  # Capytaine reuses its influence matrices within one frequency
+            results += solver.solve_all([p for p in problems if p.omega == omega], progress_bar=False)
+            if done is not None:
+                done(k, solved_at.size)
     radiation = [r for r in results if isinstance(r.problem, cpt.RadiationProblem)]
     result = cpt.assemble_dataset(radiation)
     sel = dict(radiating_dof=list(DOFS), influenced_dof=list(DOFS))
@@ -201,6 +222,8 @@ def capytaine_coefficients(offsets: HullOffsets, kg: float, frequencies, draft: 
         ds.attrs["excitation_phase_convention"] = PHASE_CONVENTION
     cache.mkdir(parents=True, exist_ok=True)
     ds.to_netcdf(path, engine="h5netcdf")
+    if notify is not None:
+        notify(f"{what} of {loading}: cached in {path} (a later run with this hull and loading reads it)")
     return ds
 
 

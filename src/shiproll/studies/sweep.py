@@ -194,11 +194,22 @@ def _ship_of(config: SweepConfig, ship_values: tuple):
     return entry
 
 
-def _base_table(config: SweepConfig):
+def _base_table(config: SweepConfig, progress=None, notify=None):
     key = (config.digest, "table")
     if key not in _SHIPS:
-        _SHIPS[key] = hydrodynamic_table(_base_model(config))
+        _SHIPS[key] = hydrodynamic_table(_base_model(config), progress=progress, notify=notify)
     return _SHIPS[key]
+
+
+def shared_hydrodynamics(config: SweepConfig, *, progress=None, notify=None):
+    """The hydrodynamic table every task of a hull-kind sweep shares (None for the roll kinds), here
+    and now: a Capytaine run (a hull without a table) reports itself through ``progress`` and
+    ``notify`` (as ``shiproll.studies.hydrodynamics.capytaine_coefficients`` takes them) before the
+    tasks start; the tasks of this process then reuse the table, Dask workers on this machine read it
+    from the disk cache (workers on other machines compute their own)."""
+    if _base_model(config).kind not in HULL_KINDS:
+        return None
+    return _base_table(config, progress, notify)
 
 
 def task_model(config: SweepConfig, task: SweepTask):
@@ -586,5 +597,5 @@ def sweep_unstable_areas(config: SweepConfig, tasks=None, *, workers: int | None
 
 
 __all__ = ["GM_CONVENTION", "STORE_KIND", "SweepTask", "TASK_VARIABLES", "check_store", "done_tasks", "evaluate_task",
-           "grid_of", "open_sweep", "run_sweep", "sweep_tasks", "sweep_unstable_areas", "task_executor", "task_model",
-           "write_task"]
+           "grid_of", "open_sweep", "run_sweep", "shared_hydrodynamics", "sweep_tasks", "sweep_unstable_areas",
+           "task_executor", "task_model", "write_task"]

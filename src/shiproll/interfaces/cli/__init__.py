@@ -5,6 +5,7 @@ summary, and nothing else, on stdout; progress bars go to stderr. One module per
 its commands on the group in ``_common``.
 """
 
+import logging
 import warnings
 
 import click
@@ -21,13 +22,31 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
     click.echo(f"shiproll: warning: {message}", err=True)
 
 
+class _OneLineLog(logging.Handler):
+    """Log records of the libraries shiproll calls (Capytaine's mesh checks) as one line each on
+    stderr: installed on the root logger before Capytaine is imported, it keeps Capytaine from
+    installing its own handler, which writes to stdout (and would break --json)."""
+
+    def emit(self, record):
+        message = " ".join(self.format(record).split())
+        click.echo(f"shiproll: {record.name}: {message}", err=True)
+
+
 def main(argv=None):
     """Entry point: one-line errors with exit code 2, no tracebacks for user mistakes; warnings
-    about suspicious input as one line each on stderr."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("always", ShiprollWarning)
-        warnings.showwarning = _one_line_warning
-        return _main(argv)
+    about suspicious input, and the warnings the libraries log, as one line each on stderr."""
+    handler = None
+    if not logging.root.handlers:
+        handler = _OneLineLog(logging.WARNING)
+        logging.root.addHandler(handler)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", ShiprollWarning)
+            warnings.showwarning = _one_line_warning
+            return _main(argv)
+    finally:
+        if handler is not None:
+            logging.root.removeHandler(handler)
 
 
 def _main(argv):

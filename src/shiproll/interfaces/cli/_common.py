@@ -171,6 +171,12 @@ def cli():
     """
 
 
+def _note(message: str) -> None:
+    """One line for the user on stderr (what long work is about to do, where it put its result), never
+    on stdout, which --json keeps for its summary."""
+    click.echo(f"shiproll: {message}", err=True)
+
+
 def _progress_factory():
     """A context-manager factory giving a progress(done, total) callback on stderr: a bar on a
     terminal; elsewhere (a log file, a pipe, CI) plain lines, the label when work starts and a line

@@ -12,6 +12,7 @@ from shiproll.interfaces.cli._common import (
     FLOAT,
     PresetOption,
     _emit,
+    _note,
     _progress_factory,
     cli,
     json_option,
@@ -190,7 +191,7 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
     are the steady ones over the last recorded encounter periods.
     """
     from shiproll.interfaces.summary import dataset_summary
-    from shiproll.studies.coupled import resolve_model, simulate
+    from shiproll.studies.coupled import simulate
     from shiproll.studies.coupled_design import tank_design
 
     if out is None:
@@ -200,7 +201,7 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
     ratio = _number(frequency_ratio, "--frequency-ratio", gt=0) or model.encounter.frequency_ratio
     amplitude = _number(wave_amplitude, "--wave-amplitude", ge=0)
     amplitude = model.encounter.amplitude if amplitude is None else amplitude
-    ds = simulate(resolve_model(model), ratio, amplitude, model.encounter.froude_number, model.encounter.heading,
+    ds = simulate(_resolved(model), ratio, amplitude, model.encounter.froude_number, model.encounter.heading,
                   run=model.run, integrator=integrator)
     ds.attrs.update(tank_design(model, room))
     _write(ds, out, plot, "coupled_time_series")
@@ -211,6 +212,13 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
                "froude_number": model.encounter.froude_number, **dataset_summary(ds, [], keys),
                **tank_design(model, room), "out": str(out), "plot": str(plot) if plot else None}
     _emit(summary, as_json)
+
+
+def _resolved(model):
+    """The runnable model, a Capytaine run for its hydrodynamic table said on stderr with its progress."""
+    from shiproll.studies.coupled import resolve_model
+
+    return resolve_model(model, progress=_progress_factory(), notify=_note)
 
 
 def _axis(value, flag, default, **bounds):
@@ -243,7 +251,7 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
     the unstable or capsized cells times the cell area.
     """
     from shiproll.interfaces.summary import dataset_summary
-    from shiproll.studies.coupled import resolve_model, stability_map
+    from shiproll.studies.coupled import stability_map
     from shiproll.studies.coupled_design import tank_design
 
     if out is None:
@@ -251,7 +259,7 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring)
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
-    resolved = resolve_model(model)
+    resolved = _resolved(model)
     with _progress_factory()("stability map") as progress:
         ds = stability_map(resolved, ratios.values, amplitudes.values, model.encounter.froude_number,
                            model.encounter.heading, run=model.run, method=method, integrator=integrator,
@@ -315,9 +323,10 @@ def study_neves2007(config, preset, tank, frequency_ratio, wave_amplitude, quick
     ratios = _axis(frequency_ratio or grid[0], "--frequency-ratio", None, gt=0)
     amplitudes = _axis(wave_amplitude or grid[1], "--wave-amplitude", None, ge=0)
     folder = make_out_dir(out_dir, "--out")
+    resolved = _resolved(model)
     with _progress_factory()("Neves et al. (2007) Figs. 7-11 maps") as progress:
         results = neves2007_parameter_studies(model, ratios.values, amplitudes.values, method=method,
-                                              integrator=integrator, progress=progress)
+                                              integrator=integrator, resolved=resolved, progress=progress)
     files = []
     for name, ds in results.items():
         if name.startswith("fig"):

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import click
 
-from shiproll.interfaces.cli._common import _emit, _progress_factory, cli, json_option, out_option
+from shiproll.interfaces.cli._common import _emit, _note, _progress_factory, cli, json_option, out_option
 from shiproll.interfaces.cli.coupled import _plot_option
 
 
@@ -65,8 +65,10 @@ def design_command(config, workers, scheduler, connect_timeout, out, plot, as_js
     from shiproll.interfaces import figures
     from shiproll.interfaces.output import write_result
     from shiproll.studies.design import design_search, design_summary
+    from shiproll.studies.sweep import shared_hydrodynamics
 
     spec = load_design_config(config)
+    shared_hydrodynamics(spec.sweep, progress=_progress_factory(), notify=_note)
     ds = design_search(spec, workers=workers, scheduler=scheduler, progress=_progress_factory(),
                        connect_timeout=connect_timeout)
     if out is not None:

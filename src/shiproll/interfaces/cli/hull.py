@@ -16,6 +16,7 @@ from shiproll.interfaces.cli._common import (
     FLOAT,
     _write_out,
     _emit,
+    _note,
     _progress_factory,
     _emit_dataset,
     _positive,
@@ -284,7 +285,7 @@ def hull_hydrodynamics(file, preset, draft, displacement, kg, density, trim_deg,
             raise ShiprollInputError("hydrodynamics needs offsets (CSV, [hull] TOML or preset)")
         ds = capytaine_coefficients(offsets, kg, _frequencies(frequencies), draft, displacement,
                                     _positive(density, "--density"), _positive(panel_size, "--panel-size"), cache_dir,
-                                    lid=lid)
+                                    lid=lid, progress=_progress_factory(), notify=_note)
     if out is not None:
         write_result(ds, out, table=radiation_columns(ds))
     summary = {"source": ds.attrs.get("source"), "frequencies": ds["frequency"].values.tolist(), "out": str(out) if out else None}

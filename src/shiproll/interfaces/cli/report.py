@@ -5,8 +5,8 @@ from pathlib import Path
 import click
 
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import _emit, _progress_factory, cli, json_option, out_option
-from shiproll.interfaces.cli.coupled import _axis, _model, config_argument, model_preset_option
+from shiproll.interfaces.cli._common import _emit, _note, _progress_factory, cli, json_option, out_option
+from shiproll.interfaces.cli.coupled import _axis, _model, _resolved, config_argument, model_preset_option
 
 
 # the units of report_summary's numbers, by the start of their names
@@ -53,12 +53,14 @@ def report_command(config, preset, frequency_ratio, wave_amplitude, method, desi
         design_spec = load_design_config(design_config)
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
-    study = report_study(model, ratios=ratios.values, amplitudes=amplitudes.values,
+    study = report_study(model, resolved=_resolved(model), ratios=ratios.values, amplitudes=amplitudes.values,
                          method=method, progress=_progress_factory())
     design = None
     if design_spec is not None:
         from shiproll.studies.design import design_search
+        from shiproll.studies.sweep import shared_hydrodynamics
 
+        shared_hydrodynamics(design_spec.sweep, progress=_progress_factory(), notify=_note)
         design = design_search(design_spec, progress=_progress_factory())
     write_report(study, out, design)
     summary = report_summary(study, design)

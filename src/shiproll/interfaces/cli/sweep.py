@@ -5,7 +5,7 @@ from pathlib import Path
 import click
 
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import _emit, _progress_factory, cli, json_option
+from shiproll.interfaces.cli._common import _emit, _note, _progress_factory, cli, json_option
 
 
 def _check_store_path(ctx, param, value):
@@ -46,9 +46,11 @@ def sweep_command(config, out, workers, scheduler, connect_timeout, resume, as_j
     import numpy as np
 
     from shiproll.descriptions.sweep import load_sweep_config
-    from shiproll.studies.sweep import REASON, run_sweep, sweep_tasks
+    from shiproll.studies.sweep import REASON, check_store, run_sweep, shared_hydrodynamics, sweep_tasks
 
     spec = load_sweep_config(config)
+    check_store(out, spec, resume)  # a store in the way is an error before any work
+    shared_hydrodynamics(spec, progress=_progress_factory(), notify=_note)
     timings = []
     with _progress_factory()("sweep tasks") as progress:
         ds = run_sweep(spec, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress,
