@@ -22,7 +22,7 @@ def exported(tmp_path_factory):
     """The coupled-model preset `trawler` exported (model file and hull), to edit."""
     folder = tmp_path_factory.mktemp("model")
     assert main(["presets", "export", "trawler", str(folder), "--kind", "coupled model"]) == 0
-    assert {p.name for p in folder.iterdir()} == {"trawler_model.toml", "trawler_hull.toml"}
+    assert {p.name for p in folder.iterdir()} == {"trawler_model.toml", "trawler_hull.toml", "trawler_hull.csv"}
     return folder / "trawler_model.toml"
 
 
@@ -144,10 +144,10 @@ def test_presets_list_shows_the_coupled_model(capsys):
     code, stdout, _ = run(capsys, "presets", "list", "--json")
     entries = json.loads(stdout)
     coupled = {e["name"]: e for e in entries["coupled_model_presets"]}
-    assert coupled["trawler"]["exports"] == ["trawler_model.toml", "trawler_hull.toml"]
+    assert coupled["trawler"]["exports"] == ["trawler_model.toml", "trawler_hull.toml", "trawler_hull.csv"]
     assert {"simulate", "map", "study neves2007"} <= set(coupled["trawler"]["commands"])
     study = {e["name"]: e for e in entries["presets"]}["trawler"]
-    assert study["exports"] == ["trawler.toml", "trawler_hull.toml"] and "simulate" not in study["commands"]
+    assert study["exports"] == ["trawler.toml", "trawler_hull.toml", "trawler_hull.csv"] and "simulate" not in study["commands"]
     code, stdout, _ = run(capsys, "presets", "list")
     assert "coupled model:" in stdout and "trawler_model" not in stdout.split("coupled model:")[0]
 
