@@ -279,7 +279,8 @@ def _form_offsets(m: dict, source: str, name: str | None) -> HullOffsets:
         raise ShiprollInputError(f"{source}: form: expected one of {', '.join(map(repr, FORM_GENERATORS))}, received "
                                  f"{form!r} (the box and wigley hulls are presets: preset = \"box\")")
     generator, check = FORM_GENERATORS[form]
-    return generator(name=name, **check({k: m[k] for k in FORM_KEYS if k in m}, source))
+    offsets = generator(name=name, **check({k: m[k] for k in FORM_KEYS if k in m}, source))
+    return replace(offsets, source=f"{source} form {form!r}")  # later messages (cannot float, ...) name the file
 
 
 def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loader) -> HullLoading:
