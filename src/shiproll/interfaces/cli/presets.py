@@ -76,9 +76,10 @@ def presets_list(kind, as_json):
 @json_option
 def presets_export(name, directory, kind, as_json):
     """Write the files of preset NAME into DIR (created if its parent exists) for editing: a study
-    with the hull file it names, so that the copy loads from DIR; a tank as a study file with its
-    [tank] section; an analytic hull as offsets (x, z, y). An existing file is never overwritten
-    (one already there with the same text is kept).
+    with the hull file it names and that hull as offsets (x, z, y) beside it, so that the copy loads
+    from DIR (the hull file's header says how to change the form's length, breadth, depth, ...
+    instead); a tank as a study file with its [tank] section; an analytic hull as offsets. An
+    existing file is never overwritten (one already there with the same text is kept).
 
     'trawler' exports the study file of the roll and Mathieu commands (trawler.toml, with its
     hull); with --kind 'coupled model' it exports the coupled model file of simulate, map and study
