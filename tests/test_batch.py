@@ -213,6 +213,38 @@ def test_a_window_is_recorded_only_when_the_point_ran_through_it():
         assert np.all(np.isnan(getattr(early, name))), name
 
 
+@njit(cache=True)
+def drift_rhs(t, y, dydt, p):
+    """y' = c until t reaches t_fail, NaN from there; p rows (c, t_fail). RK4 follows y = c t exactly."""
+    for j in range(t.shape[0]):
+        dydt[0, j] = p[0, j] if t[j] < p[1, j] else np.nan
+
+
+def test_a_point_that_stops_on_the_last_step_of_the_previous_window_has_no_record_of_it():
+    # 4 periods of 1 s at 4 steps, windows of 1 period: steps 9-12 the previous window, 13-16 the last;
+    # y = n / 4 after step n. A capsize angle between y(11) and y(12) stops a point on step 12, the
+    # previous window's last: it did not run through that window (its step 12 state is past the angle).
+    # Between y(12) and y(13) it stops on step 13, after the previous window, which then stands.
+    # Failures likewise: NaN from t_fail on, met by the stage at 2.875 s of step 12 or 3.125 s of step 13.
+    settings = dict(angle_index=0, steps_per_period=4, periods=4, record_periods=1)
+    omega = np.full(5, 2 * np.pi)
+    y0 = np.zeros((1, 5))
+    p = np.array([[1.0] * 5, [np.inf, np.inf, 2.8, 3.05, np.inf]])
+    capsize = np.array([11.5 / 4, 12.5 / 4, np.inf, np.inf, np.inf])
+    res = integrate_batch(drift_rhs, y0, p, omega, capsize_angle=capsize, **settings)
+    np.testing.assert_array_equal(res.status, [CAPSIZED, CAPSIZED, FAILED, FAILED, COMPLETED])
+    np.testing.assert_allclose(res.event_time, [11.5 / 4, 12.5 / 4, 3.0, 3.25, np.nan], rtol=1e-12)
+    stands = np.array([False, True, False, True, True])
+    np.testing.assert_allclose(res.previous_maxima[0, stands], 12 / 4, rtol=1e-12)
+    np.testing.assert_allclose(res.previous_minima[0, stands], 9 / 4, rtol=1e-12)
+    assert np.all(np.isnan(res.previous_maxima[0, ~stands])) and np.all(np.isnan(res.previous_minima[0, ~stands]))
+    assert np.all(np.isnan(res.maxima[0, :4])) and res.maxima[0, 4] == pytest.approx(16 / 4, rel=1e-12)
+    # the reference path draws the same line between the windows for the capsizes
+    reference = integrate_reference(lambda t, y, q: np.array([q[0]]), y0[:, [0, 1, 4]], p[:, [0, 1, 4]],
+                                    omega[[0, 1, 4]], capsize_angle=capsize[[0, 1, 4]], **settings)
+    np.testing.assert_array_equal(np.isnan(reference.previous_maxima[0]), [True, False, False])
+
+
 def test_a_nan_or_overflowing_point_fails_alone():
     y0, p, omega = mixed_roll_batch(40)
     capsize = np.full(40, 1.3)

@@ -169,6 +169,27 @@ def test_free_surface_gm_loss():
     assert _kernel(p, [0, phi, 0, -phi], np.zeros(4))[1][1] == pytest.approx(_scale(tank) * phi, rel=1e-8)
 
 
+# ----- the model's validity -----
+
+@pytest.mark.parametrize("tank,level_change", [
+    # w = 7.9 m (b = 3.95 m), h_r = 1.1 m, h_d = 0.5 m, top 2.5 m: the low level reaches the duct top
+    # h_d / 2 after falling h_r - h_d / 2 = 0.85 m, before the high one reaches the top (2.5 - 1.1 = 1.4 m)
+    (_tanks()[2], 0.85),
+    # the same with the top at 1.6 m: the high reservoir is full after 1.6 - 1.1 = 0.5 m, the duct still covered
+    (replace(_tanks()[2], reservoir_height=1.6), 0.5),
+    # the default ship's tank (data/trawler_tank.toml: w = 4.6 m, h_r = 0.9 m, h_d = 0.18631 m, top 1.8 m):
+    # duct at 0.9 - 0.093155 = 0.806845 m, overflow at 0.9 m
+    (UTank(duct_width=3.6, reservoir_width=1.0, duct_height=0.18631, fluid_height=0.9, reservoir_height=1.8,
+           length=1.8726, fluid_density=1025.0, damping_ratio=0.2, duct_height_above_roll_axis=-0.5178), 0.806845),
+])
+def test_fluid_angle_limit_is_where_the_duct_uncovers_or_a_reservoir_overflows(tank, level_change):
+    # Z = b tan(tau) along the reservoir walls: the limit of |tau| is atan(Z_max / b), Z_max the
+    # smaller of the two level changes read from the tank's dimensions above
+    b = tank.centre_distance / 2
+    p = tank_parameters(tank, 0.0, tank.duct_height_above_roll_axis)
+    assert p[P_TAU_MAX] == pytest.approx(math.atan(level_change / b), rel=1e-12)
+
+
 # ----- energy -----
 
 def test_energy_of_a_free_oscillation_is_constant():
