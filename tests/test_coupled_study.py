@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from shiproll.descriptions.coupled import load_model_file, parse_axis
 from shiproll.errors import ShiprollInputError
@@ -341,6 +342,43 @@ def test_classification_by_whether_the_roll_dies_out():
     result = batch.BatchResult(status=status, event_time=np.zeros(n), sample_times=None, samples=None, **records)
     np.testing.assert_array_equal(study.classify(result), [0, 1, 0, 1, 1, 0, 2, 3])
     np.testing.assert_array_equal(study.classify(result, capsizes=False), [0, 1, 0, 1, 1, 0, 1, 3])
+
+
+def _records(last, before):
+    """Completed points whose roll spans [lo, hi] over the last record window (``last``: a (lo, hi)
+    pair per point) and over the one before (``before``)."""
+    from shiproll.solvers import batch
+
+    last, before = np.array(last, float).T, np.array(before, float).T
+    n = last.shape[1]
+    records = {name: np.zeros((8, n)) for name in ("maxima", "minima", "previous_maxima", "previous_minima", "mean", "final")}
+    records["minima"][1], records["maxima"][1] = last
+    records["previous_minima"][1], records["previous_maxima"][1] = before
+    return batch.BatchResult(status=np.full(n, batch.COMPLETED), event_time=np.full(n, np.nan), sample_times=None,
+                             samples=None, **records)
+
+
+def test_a_roll_about_a_steady_list_is_classified_by_its_amplitude_not_its_offset():
+    """A ship with a steady list (wind, a tank's air pressure) rolls about the list: the roll amplitude
+    is half the range of phi over a window, whatever its mean. Dying out about a 0.31 rad list
+    (amplitude 0.01 after 0.03): stable; a list with no roll left: stable; holding 0.05 about
+    0.3 rad, to port or to starboard: unstable."""
+    last = [(0.30, 0.32), (0.2, 0.2), (0.25, 0.35), (-0.35, -0.25)]
+    before = [(0.28, 0.34), (0.2, 0.2), (0.25, 0.35), (-0.35, -0.25)]
+    np.testing.assert_array_equal(study.classify(_records(last, before)),
+                                  [study.STABLE, study.STABLE, study.UNSTABLE, study.UNSTABLE])
+
+
+def test_unstable_area_counted_by_hand_on_a_map_with_every_state():
+    """Cells 0.2 (w_e / w4) by 0.2 m: 0.04 m each. Unstable 3 cells, capsized 2, failed 1 (not shown
+    stable, counted: its outcome is unknown), stable 6: the unstable area is 6 x 0.04 = 0.24 m."""
+    S, U, C, F = study.STABLE, study.UNSTABLE, study.CAPSIZED, study.FAILED
+    state = np.array([[S, U, C, S], [S, U, U, F], [S, S, C, S]], dtype=np.int8)
+    ds = study._summarise(xr.Dataset({"state": (("wave_amplitude", "frequency_ratio"), state)},
+                                     coords={"frequency_ratio": [1.8, 2.0, 2.2, 2.4], "wave_amplitude": [0.1, 0.3, 0.5]}))
+    assert ds.attrs["unstable_area"] == pytest.approx(6 * 0.2 * 0.2, rel=1e-12)
+    assert (ds.attrs["unstable_fraction"], ds.attrs["capsized_fraction"], ds.attrs["failed_fraction"]) == \
+        (pytest.approx(3 / 12), pytest.approx(2 / 12), pytest.approx(1 / 12))
 
 
 def test_linear_start_of_the_upright_response_is_its_small_amplitude_periodic_state(trawler):

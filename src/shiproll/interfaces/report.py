@@ -253,8 +253,8 @@ def _maps_section(study, figure) -> str:
         rows.append(("unstable area removed by the tank", *_display(reduction, "%")))
     first = next(iter(maps.values()))
     parts = [f"<p>Limits of stability over {_grid_text(first)}, at Fn {_number(ship, 'froude_number')} in "
-             f"{_sea(ship)}; {_e(_method_text(first))}. The unstable area is the unstable or capsized cells times the "
-             "cell area in (w_e / w4, A_w), in m.</p>", _table(rows)]
+             f"{_sea(ship)}; {_e(_method_text(first))}. The unstable area is the unstable, capsized or failed "
+             "(not shown stable) cells times the cell area in (w_e / w4, A_w), in m.</p>", _table(rows)]
     if "with_tank" not in maps:
         parts.append("<p>The model has no tank: the map without it only.</p>")
     for name, ds in maps.items():

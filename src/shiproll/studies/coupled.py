@@ -464,10 +464,11 @@ def _summarise(ds: xr.Dataset) -> xr.Dataset:
     ratios, amps = ds["frequency_ratio"].values, ds["wave_amplitude"].values
     d_ratio = (ratios[-1] - ratios[0]) / (ratios.size - 1) if ratios.size > 1 else 1.0
     d_amp = (amps[-1] - amps[0]) / (amps.size - 1) if amps.size > 1 else 1.0
+    # unstable, capsized and failed cells: a failed cell (its outcome unknown) is not shown stable
     ds.attrs.update({"n_points": int(n), "unstable_fraction": float(np.mean(state == UNSTABLE)),
                      "capsized_fraction": float(np.mean(state == CAPSIZED)), "failed_fraction": float(np.mean(state == FAILED)),
                      "unstable_area": float(np.sum(state >= UNSTABLE) * d_ratio * d_amp),
-                     "unstable_area_definition": "cells unstable or capsized times the cell area in (w_e / w4, A_w [m])"})
+                     "unstable_area_definition": "cells unstable, capsized or failed (not shown stable) times the cell area in (w_e / w4, A_w [m])"})
     return ds
 
 

@@ -10,7 +10,7 @@ Conventions, stated once:
   mass / displacement; Ribeiro e Silva et al. (2011) eq. 4); each design is one sweep task per speed
   (``shiproll.studies.sweep.sweep_unstable_areas``), so it runs in this process or on Dask alike;
 - the objective of a design is the mean (or the largest) over the speeds of its maps' unstable
-  area [m] (unstable or capsized cells times the cell area in (w_e / w4, A_w)), or, with
+  area [m] (unstable, capsized or failed cells times the cell area in (w_e / w4, A_w)), or, with
   ``largest_growth_rate``, the largest over the speeds and the cells of its Floquet maps of the
   growth rate w_e ln|mu| / 2 pi [1/s] (``shiproll.studies.coupled.floquet_map``): positive when a
   cell is unstable; negative when every cell is stable, a disturbed roll then dying out at least

@@ -240,7 +240,7 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
 
     CONFIG is a model file; '--preset trawler' is the default ship with its U-tank. The NetCDF
     file has the coordinates frequency_ratio (w_e/w4) and wave_amplitude [m]; the unstable area is
-    the unstable or capsized cells times the cell area.
+    the unstable, capsized or failed (not shown stable) cells times the cell area.
     """
     from shiproll.interfaces.summary import dataset_summary
     from shiproll.studies.coupled import resolve_model, stability_map
