@@ -1,6 +1,8 @@
 """IMO second-generation parametric-roll Level 1 check (MSC.1/Circ.1627): dGM1 on both routes against
 independent calculations, R_PR from its formula, the verdict against KG, the constants file, bad input."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -130,6 +132,39 @@ def test_the_alternative_route_where_the_sides_close_in():
     assert float(ds["delta_gm1"]) > 1e-3
     with pytest.raises(ShiprollInputError, match="route.*simplified"):
         parametric_roll_level1(hull, kg, d, route="simplified")
+
+
+def _reads_not_vulnerable(verdict) -> bool:
+    """True when a verdict says 'not vulnerable' (False or 0); a True, an 'undetermined' or a NaN does not."""
+    value = np.asarray(verdict).item()
+    if isinstance(value, str):
+        return value.strip().lower() in ("false", "0", "not vulnerable", "pass")
+    return value == 0  # False == 0; NaN == 0 is False
+
+
+def test_a_wave_without_a_balance_never_reads_not_vulnerable(monkeypatch):
+    """The tumblehome box passes on the alternative route (dGM1 / GM about 0.003 against R_PR 0.17).
+    With the heave-pitch balance made to fail at one crest position (the crest amidships, as a wave
+    too steep for the loading would), dGM1 is unknown: the verdict must not be a pass, and the
+    problem is recorded. Written to hold whether a failed balance reads 'vulnerable' or
+    'undetermined'."""
+    from shiproll.studies import hull as hull_study
+    from shiproll.studies.sgisc import level1_against_kg
+
+    hull, kg, d = tumblehome_hull(), 2.0, 1.8
+    balanced = parametric_roll_level1(hull, kg, d)
+    assert str(balanced["method"].values) == "alternative" and _reads_not_vulnerable(balanced["vulnerable"])
+    real = hull_study.gm_on_wave
+
+    def no_balance_amidships(offsets, kg, wave, *args, **kwargs):
+        return math.nan if abs(wave.crest_x - 10.0) < 1e-9 else real(offsets, kg, wave, *args, **kwargs)
+
+    monkeypatch.setattr(hull_study, "gm_on_wave", no_balance_amidships)
+    ds = parametric_roll_level1(hull, kg, d)
+    assert not _reads_not_vulnerable(ds["vulnerable"])
+    assert "no balance" in ds.attrs["problems"] and "10 m" in ds.attrs["problems"]
+    against = level1_against_kg(hull, [1.9, 2.0], draft=d)
+    assert not any(_reads_not_vulnerable(v) for v in against["vulnerable"].sel(route="alternative").values)
 
 
 def test_the_alternative_route_asked_for_on_a_flared_hull_is_smaller_than_the_simplified(trawler):
