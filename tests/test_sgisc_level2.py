@@ -198,6 +198,25 @@ def test_c2_averages_seven_speed_cases(ship, tables):
     assert 0 <= float(ds["c1"]) <= 1 and 0 <= float(ds["c2"]) <= 1
 
 
+def test_c2_by_hand_where_one_speed_case_is_in_resonance(ship, tables):
+    """At KG 2.96 m a speed case rolls past the limit (at the default KG none does, and a mean, a sum
+    or a largest of the seven cases all read 0). C2 by hand, the circular's formula: each of the seven
+    cases (head seas at V_S, 0.866 V_S and 0.5 V_S, zero speed, following seas at the same three)
+    gives C2x = sum_j W_j C_j over the sea states, C_j = 1 where the largest roll passes 25 deg or
+    the ship capsizes; C2 = (sum of the seven C2x) / 7. No sea state's GZ table ends early, so no
+    case of C2 is undetermined here."""
+    assert tables.table_problems == ()
+    ds = level2_verdict(ship, tables, SERVICE_SPEED, kg=2.96)
+    speeds = SERVICE_SPEED * np.array([1.0, 0.866, 0.5, 0.0, 1.0, 0.866, 0.5])
+    np.testing.assert_allclose(ds["speed"].values, speeds, rtol=1e-12)
+    largest = ds["largest_roll"].values  # (sea states, 7) [deg]
+    weights = CONSTANTS.sea_state_weights
+    c2x = [sum(w for w, roll in zip(weights, largest[:, k]) if roll > 25.0 or math.isinf(roll)) for k in range(7)]
+    assert sum(x > 0 for x in c2x) >= 1 and max(c2x) > 0.5  # a case in resonance over most sea states ...
+    assert float(ds["c2"]) == pytest.approx(sum(c2x) / 7, rel=1e-12)  # ... weighs 1/7 of C2
+    np.testing.assert_allclose(ds["c2_case"].values, c2x, rtol=1e-12, atol=0)
+
+
 def test_kg_shift_of_the_tables_against_a_direct_computation(ship, tables):
     """The wave tables computed at the loading's KG and shifted to KG + 0.2 m give the same C1 table
     and largest rolls as tables computed there (GM to 2 mm)."""
