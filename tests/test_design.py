@@ -304,6 +304,32 @@ def test_a_design_without_a_finite_objective_is_not_ranked(folder, monkeypatch):
     assert any(line.startswith("best: w_t/w4 = 1,") for line in design_lines(dz.design_summary(ds)))
 
 
+def test_a_tie_goes_to_the_smaller_fluid_mass_then_to_the_first_evaluated(folder, monkeypatch):
+    """Designs in the order evaluated (tuning slowest): (0.8, 2 %), (0.8, 3 %), (1.0, 2 %), (1.0, 3 %).
+    Unstable areas given here (maps by hand, not computed): 0.3, 0.1, 0.1, 0.2 m. The 3 % tank at 0.8
+    and the 2 % one at 1.0 tie at 0.1 m: the lighter wins though evaluated later. Then the areas
+    0.3, 0.1, 0.3, 0.1: the two 3 % tanks tie at the same fluid mass, and the first evaluated wins."""
+    def fake_maps(areas):
+        def maps(config, tasks, **kwargs):
+            values = [dict(t.values) for t in tasks]
+            area = [areas.get((v.get("tank.tuning"), v.get("tank.mass_ratio")), 0.5) for v in values]  # no tank: 0.5
+            n = len(tasks)
+            return xr.Dataset({"unstable_area": ("task", np.array(area)),
+                               "largest_growth_rate": ("task", np.full(n, np.nan)),
+                               "feasible": ("task", np.ones(n, dtype=np.int8))})
+        return maps
+
+    design = "[design]\ntuning = [0.8, 1.0]\nmass_ratio = [0.02, 0.03]\ndamping = [0.2, 0.2]\npoints = 2\nrefine = 0\n" \
+             "froude_numbers = [0.3]\n"
+    config = load_design_config(write(folder, "ties.toml", design))
+    for areas, best in (({(0.8, 0.02): 0.3, (0.8, 0.03): 0.1, (1.0, 0.02): 0.1, (1.0, 0.03): 0.2}, 2),
+                        ({(0.8, 0.02): 0.3, (0.8, 0.03): 0.1, (1.0, 0.02): 0.3, (1.0, 0.03): 0.1}, 1)):
+        monkeypatch.setattr(dz, "sweep_unstable_areas", fake_maps(areas))
+        ds = dz.design_search(config)
+        assert ds["objective"].values.tolist() == [areas[d] for d in ((0.8, 0.02), (0.8, 0.03), (1.0, 0.02), (1.0, 0.03))]
+        assert int(ds["best_design"]) == best and float(ds["best_objective"]) == 0.1
+
+
 def test_growth_rate_objective_needs_floquet_maps(folder):
     path = write(folder, "growth_td.toml", DESIGN + 'objective = "largest_growth_rate"\n',
                  grid=GRID + '[map]\nmethod = "time-domain"\n')
