@@ -66,7 +66,8 @@ def test_the_default_tank_is_tuned_to_w4_at_3_percent(trawler):
     assert numbers["tank_natural_frequency"] == pytest.approx(lloyd_frequency(trawler[0].tank.tank), rel=1e-12)
 
 
-@pytest.mark.parametrize("tuning,mass,damping", [(0.9, 0.01, 0.3), (1.3, 0.05, 0.2), (1.1, None, None)])
+@pytest.mark.parametrize("tuning,mass,damping", [(0.9, 0.01, 0.3), (1.3, 0.05, 0.2), (1.1, None, None),
+                                                 (1.2, 0.02, 0.0)])  # an undamped tank is a design too
 def test_tuning_mass_and_damping_reach_what_was_asked(trawler, tuning, mass, damping):
     model, room = trawler
     changed = design.with_tank_design(model, tuning_ratio=tuning, mass_ratio=mass, damping_ratio=damping, room=room)
@@ -79,6 +80,10 @@ def test_tuning_mass_and_damping_reach_what_was_asked(trawler, tuning, mass, dam
                                                                          old.fluid_height)
     assert (changed.tank.lx, changed.tank.lz) == (model.tank.lx, model.tank.lz)
     assert tank.formulation == "lloyd" and changed.kind == model.kind
+    # the design numbers say what was built
+    numbers = design.tank_design(changed, room)
+    assert numbers["tank_tuning_ratio"] == pytest.approx(tuning, rel=1e-10)
+    assert numbers["tank_mass_ratio"] == pytest.approx(fluid_mass(tank) / room.displacement, rel=1e-12)
 
 
 def test_a_higher_tuning_needs_a_taller_duct(trawler):

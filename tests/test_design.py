@@ -304,30 +304,62 @@ def test_a_design_without_a_finite_objective_is_not_ranked(folder, monkeypatch):
     assert any(line.startswith("best: w_t/w4 = 1,") for line in design_lines(dz.design_summary(ds)))
 
 
+def _maps_by_hand(areas, unbuildable=()):
+    """A stand-in for the sweep's maps: the unstable area of each design (tuning, mass ratio) given by
+    hand (the ship without tank: 0.5 m), feasible but for the (tuning, mass ratio, Froude number) in
+    ``unbuildable``; no map computed."""
+    def maps(config, tasks, **kwargs):
+        values = [dict(t.values) for t in tasks]
+        keys = [(v.get("tank.tuning"), v.get("tank.mass_ratio")) for v in values]
+        feasible = [0 if (*k, v["waves.froude_number"]) in unbuildable else 1 for k, v in zip(keys, values)]
+        return xr.Dataset({"unstable_area": ("task", np.array([areas.get(k, 0.5) if f else np.nan
+                                                               for k, f in zip(keys, feasible)])),
+                           "largest_growth_rate": ("task", np.full(len(tasks), np.nan)),
+                           "feasible": ("task", np.array(feasible, dtype=np.int8))})
+    return maps
+
+
+def _by_hand_design(folder, name, masses="[0.02, 0.03]", extra=""):
+    design = (f"[design]\ntuning = [0.8, 1.0]\nmass_ratio = {masses}\ndamping = [0.2, 0.2]\npoints = 2\nrefine = 0\n"
+              f"froude_numbers = [0.2, 0.3]\n{extra}")
+    return load_design_config(write(folder, name, design))
+
+
 def test_a_tie_goes_to_the_smaller_fluid_mass_then_to_the_first_evaluated(folder, monkeypatch):
     """Designs in the order evaluated (tuning slowest): (0.8, 2 %), (0.8, 3 %), (1.0, 2 %), (1.0, 3 %).
     Unstable areas given here (maps by hand, not computed): 0.3, 0.1, 0.1, 0.2 m. The 3 % tank at 0.8
     and the 2 % one at 1.0 tie at 0.1 m: the lighter wins though evaluated later. Then the areas
     0.3, 0.1, 0.3, 0.1: the two 3 % tanks tie at the same fluid mass, and the first evaluated wins."""
-    def fake_maps(areas):
-        def maps(config, tasks, **kwargs):
-            values = [dict(t.values) for t in tasks]
-            area = [areas.get((v.get("tank.tuning"), v.get("tank.mass_ratio")), 0.5) for v in values]  # no tank: 0.5
-            n = len(tasks)
-            return xr.Dataset({"unstable_area": ("task", np.array(area)),
-                               "largest_growth_rate": ("task", np.full(n, np.nan)),
-                               "feasible": ("task", np.ones(n, dtype=np.int8))})
-        return maps
-
-    design = "[design]\ntuning = [0.8, 1.0]\nmass_ratio = [0.02, 0.03]\ndamping = [0.2, 0.2]\npoints = 2\nrefine = 0\n" \
-             "froude_numbers = [0.3]\n"
-    config = load_design_config(write(folder, "ties.toml", design))
+    config = _by_hand_design(folder, "ties.toml")
     for areas, best in (({(0.8, 0.02): 0.3, (0.8, 0.03): 0.1, (1.0, 0.02): 0.1, (1.0, 0.03): 0.2}, 2),
                         ({(0.8, 0.02): 0.3, (0.8, 0.03): 0.1, (1.0, 0.02): 0.3, (1.0, 0.03): 0.1}, 1)):
-        monkeypatch.setattr(dz, "sweep_unstable_areas", fake_maps(areas))
+        monkeypatch.setattr(dz, "sweep_unstable_areas", _maps_by_hand(areas))
         ds = dz.design_search(config)
         assert ds["objective"].values.tolist() == [areas[d] for d in ((0.8, 0.02), (0.8, 0.03), (1.0, 0.02), (1.0, 0.03))]
         assert int(ds["best_design"]) == best and float(ds["best_objective"]) == 0.1
+
+
+def test_a_design_at_the_deadweight_limit_is_mapped_one_over_it_is_not(folder, monkeypatch):
+    """The limit is the largest fluid mass allowed: a 3 % tank under max_mass_ratio = 0.03 is mapped
+    (and, with the smallest area, is the best); under 0.025 it is over the limit, recorded, not mapped."""
+    areas = {(0.8, 0.02): 0.3, (0.8, 0.03): 0.1, (1.0, 0.02): 0.2, (1.0, 0.03): 0.4}
+    monkeypatch.setattr(dz, "sweep_unstable_areas", _maps_by_hand(areas))
+    at_limit = dz.design_search(_by_hand_design(folder, "at_limit.toml", extra="max_mass_ratio = 0.03\n"))
+    assert at_limit["status"].values.tolist() == [dz.EVALUATED] * 4 and int(at_limit["best_design"]) == 1
+    over = dz.design_search(_by_hand_design(folder, "over_limit.toml", extra="max_mass_ratio = 0.025\n"))
+    assert over["status"].values.tolist() == [dz.EVALUATED, dz.OVER_DEADWEIGHT] * 2
+    assert int(over["best_design"]) == 2 and int(over["maps_computed"]) == 2 + 2 * 2
+
+
+def test_a_design_that_cannot_be_built_at_one_speed_is_not_evaluated(folder, monkeypatch):
+    """The 3 % tank at 0.8 has the smallest area at Fn 0.2 but cannot be mapped at Fn 0.3: its objective
+    (over every speed) does not exist; it is recorded as not fitting and the next best is chosen."""
+    areas = {(0.8, 0.02): 0.3, (0.8, 0.03): 0.1, (1.0, 0.02): 0.2, (1.0, 0.03): 0.4}
+    monkeypatch.setattr(dz, "sweep_unstable_areas", _maps_by_hand(areas, unbuildable={(0.8, 0.03, 0.3)}))
+    ds = dz.design_search(_by_hand_design(folder, "one_speed.toml"))
+    assert ds["status"].values.tolist() == [dz.EVALUATED, dz.DOES_NOT_FIT, dz.EVALUATED, dz.EVALUATED]
+    assert np.isnan(ds["objective"].values[1]) and np.isnan(ds["unstable_area"].values[1]).all()
+    assert int(ds["best_design"]) == 2 and int(ds["designs_evaluated"]) == 3
 
 
 def test_growth_rate_objective_needs_floquet_maps(folder):

@@ -236,6 +236,33 @@ def test_partly_written_region_is_recomputed(config, reference, folder):
     identical(resumed, reference)
 
 
+def test_a_crash_while_a_region_is_written_loses_that_task_only(config, reference, folder, monkeypatch):
+    """The writes of the third task fail halfway through its region (half its variables written, as a
+    process killed there would leave it): its marker is not there, the two before stand, and resume
+    computes the third and the fourth and gives the uninterrupted store."""
+    real = xr.Dataset.to_zarr
+    region_writes = []
+
+    def crashing(self, *args, **kwargs):
+        if "region" in kwargs and sw.DONE not in self.data_vars:
+            region_writes.append(1)
+            if len(region_writes) == 3:
+                real(self[list(self.data_vars)[: len(self.data_vars) // 2]], *args, **kwargs)
+                raise OSError("no space left on device (made to fail here)")
+        return real(self, *args, **kwargs)
+
+    store = folder / "crashed.zarr"
+    monkeypatch.setattr(xr.Dataset, "to_zarr", crashing)
+    with pytest.raises(OSError, match="made to fail"):
+        sw.run_sweep(config, store)
+    monkeypatch.undo()
+    np.testing.assert_array_equal(sw.done_tasks(store), [[True, True], [False, False]])
+    timings = []
+    resumed = sw.run_sweep(config, store, resume=True, timings=timings).load()
+    assert sorted(i for i, _ in timings) == [2, 3]
+    identical(resumed, reference)
+
+
 def test_resume_is_refused_on_a_changed_config(config, reference, folder):
     changed = load_sweep_config(write_config(folder, TUNING_GM.replace("0.37", "0.38"), "changed.toml"))
     with pytest.raises(ShiprollInputError, match="another sweep config") as info:
@@ -264,6 +291,34 @@ def test_the_digest_covers_the_hydrodynamic_tables_bytes(folder):
     table[name] = table[name] * 1.01
     table.to_netcdf(folder / "own_table.nc")
     assert load_sweep_config(config).digest != first
+
+
+def test_the_digest_covers_the_method_the_keys_order_and_the_hull_text(folder):
+    """Each would give another store: Floquet maps hold other variables than time-domain ones; the
+    swept keys in the other order number the tasks and lay out the store's dimensions otherwise; a
+    hull file edited beside its model (the model file's own text unchanged) changes every map."""
+    own = folder / "digest"
+    own.mkdir()
+    data = preset_path("trawler", COUPLED).parent
+    for name in ("trawler_model.toml", "trawler_hull.toml", "trawler_tank.toml"):
+        (own / name).write_text((data / name).read_text())
+    head = 'model = "trawler_model.toml"'
+    keys = '"tank.tuning" = [0.9, 1.1]\n"waves.froude_number" = [0.2, 0.3]'
+    swapped = '"waves.froude_number" = [0.2, 0.3]\n"tank.tuning" = [0.9, 1.1]'
+    first = load_sweep_config(write_config(own, keys, "a.toml", head=head))
+    floquet = own / "floquet.toml"
+    floquet.write_text(first.text + '[map]\nmethod = "floquet"\n')
+    assert load_sweep_config(floquet).method == "floquet"
+    assert load_sweep_config(floquet).digest != first.digest
+    assert load_sweep_config(write_config(own, swapped, "b.toml", head=head)).digest != first.digest
+    hull = own / "trawler_hull.toml"
+    text = hull.read_text()
+    assert text.count("kg = 2.7178") == 1
+    hull.write_text(text.replace("kg = 2.7178", "kg = 2.7"))
+    moved = load_sweep_config(write_config(own, keys, "c.toml", head=head))
+    assert moved.model_data == first.model_data and moved.digest != first.digest
+    hull.write_text(text)
+    assert load_sweep_config(write_config(own, keys, "d.toml", head=head)).digest == first.digest
 
 
 def test_resume_is_refused_by_another_shiproll_version(config, reference, folder, monkeypatch):
@@ -483,6 +538,21 @@ def test_roll_model_gm_keeps_the_roll_inertia(folder):
     # more damping, no larger an unstable area (same GM); smaller where there is one
     area = ds["unstable_area"].values
     assert (area[:, 1] <= area[:, 0]).all() and area[0, 0] > 0 and area[0, 1] < area[0, 0]
+
+
+def test_a_swept_capsize_angle_reaches_each_task(folder):
+    """simulation.capsize_angle_deg swept: the tasks share their ship otherwise, and each must capsize
+    at its own angle. A steady parametric roll of more than 20 deg (but under 40 deg) at a 40 deg
+    capsize angle is a capsize at 20 deg; nothing capsizes at 40 deg that does not at 20 deg."""
+    (folder / "roll_capsize.toml").write_text(ROLL_MODEL + "[simulation]\ncapsize_angle_deg = 30.0\n")
+    config = load_sweep_config(write_config(folder, '"simulation.capsize_angle_deg" = [20.0, 40.0]', "capsize_sweep.toml",
+                                            head='model = "roll_capsize.toml"'))
+    ds = sw.run_sweep(config, folder / "capsize.zarr").load()
+    state, roll = ds["state"].values, np.degrees(ds["roll_amplitude"].values)
+    past_20 = (state[1] == 1) & (roll[1] > 20.0)
+    assert past_20.any() and (roll[1][past_20] < 40.0).all()
+    assert (state[0][past_20] == 2).all()
+    assert not ((state[1] == 2) & (state[0] != 2)).any()
 
 
 def test_roll_model_gm_applies_after_the_natural_frequency_whatever_the_order(folder):
