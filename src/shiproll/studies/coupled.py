@@ -468,7 +468,7 @@ def _summarise(ds: xr.Dataset) -> xr.Dataset:
     ds.attrs.update({"n_points": int(n), "unstable_fraction": float(np.mean(state == UNSTABLE)),
                      "capsized_fraction": float(np.mean(state == CAPSIZED)), "failed_fraction": float(np.mean(state == FAILED)),
                      "unstable_area": float(np.sum(state >= UNSTABLE) * d_ratio * d_amp),
-                     "unstable_area_definition": "cells unstable, capsized or failed (not shown stable) times the cell area in (w_e / w4, A_w [m])"})
+                     "unstable_area_definition": "cells unstable, capsized or failed times the cell area in (w_e / w4, A_w [m])"})
     return ds
 
 

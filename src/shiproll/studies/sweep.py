@@ -80,7 +80,7 @@ _FLOQUET = {
 # one number per task
 TASK_VARIABLES = {
     "feasible": ("i1", "1 the design was built and mapped, 0 infeasible (no map), -1 not computed", "1"),
-    "unstable_area": ("f8", "unstable, capsized or failed (not shown stable) cells times the cell area in (w_e / w4, A_w [m])", "m"),
+    "unstable_area": ("f8", "unstable, capsized or failed cells times the cell area in (w_e / w4, A_w [m])", "m"),
     "unstable_fraction": ("f8", "share of the map's points unstable", "1"),
     "capsized_fraction": ("f8", "share of the map's points capsized", "1"),
     "failed_fraction": ("f8", "share of the map's points where the integration failed", "1"),
@@ -416,7 +416,7 @@ def _template(config: SweepConfig, tasks) -> xr.Dataset:
                 "sweep_model_tables": json.dumps(config.model_data, sort_keys=True),
                 "sweep_parameters": json.dumps(list(config.keys)), "method": config.method, "tasks": len(tasks),
                 "gm_convention": GM_CONVENTION,
-                "unstable_area_definition": "cells unstable, capsized or failed (not shown stable) times the cell area in (w_e / w4, A_w [m])"}
+                "unstable_area_definition": "cells unstable, capsized or failed times the cell area in (w_e / w4, A_w [m])"}
     return ds
 
 
