@@ -588,8 +588,9 @@ def test_coupled_figures_say_what_they_show():
     assert "capsized at t = 280 s" in series and "with tank: stable, the roll decays" in series
     assert "Figs. 5-6 in kind" in series and "representative ship" in series and "tank fluid angle [deg]" in series
     assert "capsized: 1 of 48 points" in tmap and "numerical failure: 1 of 48 points" in tmap
-    assert "steady roll amplitude [deg]" in tmap and "unstable area 0.36 m" in tmap and "no tank" in tmap
+    area = "unstable area 0.36 ($\\omega_e/\\omega_4$ × m)"  # an area in (w_e/w4, A_w [m])
+    assert "steady roll amplitude [deg]" in tmap and area in tmap and "no tank" in tmap
     assert "largest Floquet multiplier" in fmap and "Floquet onset" in fmap
-    assert "unstable area 0.36 m" in bounds and "no boundary on this grid" in bounds and "physical (Lloyd)" in bounds
+    assert area in bounds and "no unstable cell on this grid" in bounds and "physical (Lloyd)" in bounds
     assert "Fig. 8 in kind" in bounds
     assert "damped Mathieu threshold" in qs and "h stays below the threshold" in qs

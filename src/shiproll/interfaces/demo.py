@@ -71,7 +71,8 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     keep(figures.mathieu_chart(ship_chart, out / "chart_ship_axes.png"), "the same chart in ship terms (w_e/w4, dGM/GM)")
 
     ratios = np.linspace(0.4, 3.0, 60 if quick else 200)
-    curve = threshold_curve(ratios, zeta)
+    with stage("threshold curve"):
+        curve = threshold_curve(ratios, zeta, locate_jumps=True)
     keep(figures.threshold_curve(curve, out / "threshold_curve.png"), "critical dGM/GM against w_e/w4")
     keep(write_netcdf(curve, out / "threshold_curve.nc"), "the threshold curve as NetCDF")
 
@@ -279,9 +280,11 @@ def _coupled_part(out: Path, keep, stage, quick: bool) -> tuple[dict, ReportStud
     for name, m in (("without_tank", bare), ("with_tank", with_tank)):
         with stage(f"coupled map {name.replace('_', ' ')}") as cb:
             maps[name] = stability_map(m, ratios, amplitudes, fn, heading, run=run, progress=cb)
-        keep(figures.stability_map(maps[name], out / f"coupled_map_{name}.png"),
+    shared = figures.map_value_range(maps.values())  # one colour scale: the same colour, the same roll
+    for name, ds in maps.items():
+        keep(figures.stability_map(ds, out / f"coupled_map_{name}.png", shared),
              f"limits of stability {name.replace('_', ' ')} (Neves et al. Figs. 7-8 in kind), {ratios.size} x {amplitudes.size}")
-        keep(write_netcdf(maps[name], out / f"coupled_map_{name}.nc"), "the map as NetCDF")
+        keep(write_netcdf(ds, out / f"coupled_map_{name}.nc"), "the map as NetCDF")
     summary = {"fig5_" + name: {k: ds.attrs[k] for k in ("state", "roll_amplitude_deg", "heave_amplitude", "pitch_amplitude_deg")}
                for ds, name in zip(fig5, ("without_tank", "with_tank"))}
     summary.update({f"map_{name}": {k: ds.attrs[k] for k in ("unstable_fraction", "capsized_fraction", "unstable_area")}
@@ -297,8 +300,10 @@ def _coupled_part(out: Path, keep, stage, quick: bool) -> tuple[dict, ReportStud
              f"A_w = {amplitudes[i]:.3g} m), with and without tank")
         # the third-order restoring against the exact one of the hull, where the bare ship rolls most
         exact = simulate(replace(bare, restoring_mode="exact"), float(ratios[j]), float(amplitudes[i]), fn, heading, run=run)
-        keep(figures.coupled_time_series([worst[0], exact], out / "coupled_restoring_comparison.png",
-                                         ["third-order (Neves-Rodriguez) restoring", "exact hydrostatic restoring"]),
+        keep(figures.coupled_time_series(
+            [worst[0], exact], out / "coupled_restoring_comparison.png",
+            ["third-order (Neves-Rodriguez) restoring", "exact hydrostatic restoring"],
+            subject="no tank, where it rolls most on the map: the third-order restoring against the exact one of the hull"),
              "the bare ship there with the third-order restoring and with the exact one")
         summary["restoring_comparison"] = {"roll_amplitude_deg_polynomial": worst[0].attrs["roll_amplitude_deg"],
                                            "roll_amplitude_deg_exact": exact.attrs["roll_amplitude_deg"],

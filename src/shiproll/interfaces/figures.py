@@ -20,6 +20,8 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+from shiproll.interfaces.notation import mathtext  # noqa: E402
+
 UNSTABLE = "#f4a582"  # shading of unstable regions
 NO_SHIP = "0.85"  # canonical axes with damping: sigma^2 <= 0 (no ship with GM > 0)
 WRAP = 110  # characters per line of a title or caption
@@ -54,7 +56,7 @@ def _wrap(text: str, width: int = WRAP) -> str:
     """Lines of at most ``width`` characters, never breaking inside $...$ (mathtext)."""
     pieces = str(text).split("$")
     protected = "$".join(p.replace(" ", "\u00a0") if i % 2 else p for i, p in enumerate(pieces))
-    lines = (textwrap.fill(line, width) for line in protected.split("\n"))
+    lines = (textwrap.fill(line, width, break_on_hyphens=False) for line in protected.split("\n"))
     return "\n".join(lines).replace("\u00a0", " ")
 
 
@@ -216,21 +218,45 @@ def threshold_curve_figure(ds):
     inputs = _inputs(ds)
     zeta, h_max = inputs.get("damping_ratio", math.nan), inputs.get("h_max", math.nan)
     r, hc = ds["frequency_ratio"].values, ds["h_critical"].values
+    if "curve_h_critical" in ds:  # refined around its corners, broken at its jumps
+        r_curve, h_curve = ds["curve_frequency_ratio"].values, ds["curve_h_critical"].values
+        jumps = np.c_[ds["jump_frequency_ratio"].values, ds["h_critical_before_jump"].values,
+                      ds["h_critical_after_jump"].values]
+    else:
+        r_curve, h_curve, jumps = r, hc, np.empty((0, 3))
     fig, ax = _new((7.5, 5.0))
-    top = max(np.nanmax(hc) * 1.05 if np.isfinite(hc).any() else 1.5, 1.3)
+    drawn = np.r_[h_curve, jumps[:, 1:].ravel()]
+    top = max(np.nanmax(drawn) * 1.05 if np.isfinite(drawn).any() else 1.5, 1.3)
     ax.axhspan(1.0, top, color="0.93", lw=0, label=r"$h > 1$: GM < 0 for part of each cycle")
     ax.axhline(1.0, color="0.3", ls=":", lw=1.2)
-    ax.plot(r, hc, "k-", lw=1.3, label=r"critical $h_c$ (Floquet): the upright ship is unstable just above it")
+    pieces = np.split(np.arange(r_curve.size), np.searchsorted(r_curve, jumps[:, 0]))
+    for k, piece in enumerate(pieces):
+        x, y = r_curve[piece], h_curve[piece]
+        if k > 0:  # start at the jump, on the value just after it
+            x, y = np.r_[jumps[k - 1, 0], x], np.r_[jumps[k - 1, 2], y]
+        if k < len(jumps):  # end at the jump, on the value just before it
+            x, y = np.r_[x, jumps[k, 0]], np.r_[y, jumps[k, 1]]
+        ax.plot(x, y, "k-", lw=1.3, label=r"critical $h_c$ (Floquet): the upright ship is unstable just above it"
+                if k == 0 else None)
+    if len(jumps):
+        ax.vlines(jumps[:, 0], jumps[:, 2], jumps[:, 1], colors="0.4", linestyles=":", lw=1.0,
+                  label="jump: past a tongue's tip the threshold drops to the tip (located by bisection)")
     ax.set_ylim(0.0, top)
     ax.set_xlim(r[0], r[-1])
     ax.set_xlabel(_CHART_LABELS["frequency_ratio"])
     ax.set_ylabel(r"critical GM variation ratio $h_c = \delta GM/GM$")
     ax.set_title(r"Smallest GM variation that makes roll unstable, $\ddot\phi + 2\zeta\omega_4\dot\phi + "
                  r"\omega_4^2(1 + h\cos\omega_e t)\,\phi = 0$" + f", $\\zeta$ = {zeta:.3g}", fontsize=9)
-    ax.legend(fontsize=8, loc="upper right")
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=8, loc="outside lower center", frameon=False)  # off the curve
     ax.grid(alpha=0.3)
+    notes = []
+    if len(jumps):
+        notes.append(f"The threshold is the lowest boundary over the tongues; it jumps at $\\omega_e/\\omega_4$ = "
+                     + ", ".join(f"{j:.3f}" for j in jumps[:, 0])
+                     + " where the next tongue's tip (its boundary turning back, a vertical tangent) appears below it.")
     if np.isnan(hc).any():
-        _caption(fig, f"gaps: stable up to h = {h_max:g} at those frequency ratios")
+        notes.append(f"Gaps: stable up to h = {h_max:g} at those frequency ratios.")
+    _caption(fig, " ".join(notes))
     return fig
 
 
@@ -322,7 +348,9 @@ def roll_histories_figure(datasets, labels, title):
         ax.plot(t, np.degrees(ds["roll_angle"].values), "k-", lw=1)
         status = ds.attrs.get("status", "")
         message = ds.attrs.get("message", "")
-        outcome = message if message.startswith(status) else f"{status} ({message})" if message else status
+        # a run that reached its end is the normal case, not news: only another outcome is said
+        outcome = "" if status == "completed" else (
+            message if message.startswith(status) else f"{status} ({message})" if message else status)
         if status == "capsized" and np.isfinite(ds.attrs.get("capsize_time", math.nan)):
             ax.axvline(ds.attrs["capsize_time"], color="tab:red", lw=1.0, ls="--")
             angle = math.degrees(ds.attrs.get("capsize_angle", math.nan))
@@ -391,7 +419,9 @@ def roll_history(ds, path):
 def response_curve_figure(ds):
     """Steady roll amplitude in regular beam waves, swept up and down, each orbit with its Floquet
     verdict (:func:`shiproll.studies.roll.response_curve`); unstable orbits and frequencies without a
-    steady roll marked only where they occur.
+    steady roll marked only where they occur. The sweep down is drawn over the sweep up in its own
+    colour and marker, so that both show where they differ; where they agree everywhere the figure
+    says so (one steady roll, no jump).
 
     Parameters
     ----------
@@ -406,7 +436,7 @@ def response_curve_figure(ds):
     handles = []
     unstable_seen = failed = False
     failures = []
-    for sweep, marker, colour in (("up", "o", "k"), ("down", "s", "0.45")):
+    for sweep, marker, colour, size in (("up", "o", "k", 7), ("down", "s", "tab:orange", 3.5)):
         sub = ds.sel(sweep=sweep)
         amp = np.degrees(sub["amplitude"].values)
         radius = sub["spectral_radius"].values
@@ -414,11 +444,12 @@ def response_curve_figure(ds):
         found = np.isfinite(amp)
         stable = found & (radius < 1.0)
         unstable = found & ~(radius < 1.0)
-        ax.plot(f[found], amp[found], "-", color=colour, lw=0.8)
-        ax.plot(f[stable], amp[stable], marker, ms=5 if sweep == "up" else 3.5, mfc="none", mec=colour)
-        handles.append(Line2D([], [], color=colour, marker=marker, mfc="none", lw=0.8, label=f"sweep {sweep}, stable orbit"))
+        ax.plot(f[found], amp[found], "-" if sweep == "up" else "--", color=colour, lw=0.9)
+        ax.plot(f[stable], amp[stable], marker, ms=size, mfc="none" if sweep == "up" else colour, mec=colour, ls="none")
+        handles.append(Line2D([], [], color=colour, marker=marker, ms=size, mfc="none" if sweep == "up" else colour,
+                              ls="-" if sweep == "up" else "--", lw=0.9, label=f"sweep {sweep}, stable orbit"))
         if unstable.any():
-            ax.plot(f[unstable], amp[unstable], marker, ms=5, color="tab:red")
+            ax.plot(f[unstable], amp[unstable], marker, ms=5, color="tab:red", ls="none")
             unstable_seen = True
         if "status" in sub:
             for fi, st in zip(f[~found], sub["status"].values[~found]):
@@ -442,12 +473,21 @@ def response_curve_figure(ds):
         what.append(f"quadratic damping {attrs['quadratic_roll_damping']:.3g} N m s$^2$")
     if np.isfinite(w4):
         what.append(rf"$\omega_4$ = {w4:.3f} rad/s")
-    ax.set_title("Steady roll in regular beam waves, Floquet stability of each orbit"
-                 + ("\n" + ", ".join(what) if what else ""), fontsize=9)
+    name = _inputs(ds).get("model_at_first_frequency", {}).get("ship", {}).get("name", "")
+    ax.set_title(_wrap(mathtext((f"{name}: " if name else "") + "steady roll in regular beam waves, Floquet stability of "
+                                "each orbit"), 95) + ("\n" + ", ".join(what) if what else ""), fontsize=9)
     ax.legend(handles=handles, fontsize=7.5, loc="upper left")
     ax.grid(alpha=0.3)
+    notes = []
+    both = np.degrees(ds["amplitude"].sel(sweep=["up", "down"]).values)
+    if np.isfinite(both).all():
+        gap = float(np.max(np.abs(both[0] - both[1])))
+        if gap < max(0.01, 1e-3 * float(np.max(both))):
+            notes.append(f"The sweeps up and down agree at every frequency (within {gap:.2g} deg): one steady roll, "
+                         "no jump between two branches on this range.")
     if failed:
-        _caption(fig, "no steady roll at " + "; ".join(failures))
+        notes.append("No steady roll at " + "; ".join(failures) + ".")
+    _caption(fig, " ".join(notes))
     return fig
 
 
@@ -513,6 +553,9 @@ def tank_response(ds, path):
     return _save(tank_response_figure(ds), path)
 
 
+SMALL_SHARE = 0.05  # a measured fluid moment below this share of the measured total: its phase is noise
+
+
 def tank_validation_figure(ds):
     """Ribeiro e Silva et al. 2011, Fig. 7: fluid moment and phase, theory against the CEHIPAR
     measurements (:func:`shiproll.studies.model_tests.validate_tank`); the calibration amplitude and the
@@ -538,11 +581,16 @@ def tank_validation_figure(ds):
             label=rf"linear theory (Lloyd), $\xi_t$ = {xi:g} (decay test); peak {curve[k] / scale:.4g} {unit}")
     a2.plot(wf, ds["theory_curve_phase"], "k-")
     roles = ds["role"].values if "role" in ds.coords else [""] * ds.sizes["amplitude"]
+    small = (ds["measured_fluid_share"].values < SMALL_SHARE if "measured_fluid_share" in ds
+             else np.zeros((ds.sizes["amplitude"], ds.sizes["frequency"]), bool))
+    w = ds["frequency"].values
     for i, (amp, marker) in enumerate(zip(ds["amplitude"].values, "osd^")):
         sub = ds.sel(amplitude=amp)
-        line = a1.plot(ds["frequency"], sub["measured_fluid_rao"] / scale, marker, mfc="none",
+        line = a1.plot(w, sub["measured_fluid_rao"] / scale, marker, mfc="none",
                        label=f"measured {amp:g} deg" + (f" ({roles[i]})" if roles[i] else ""))[0]
-        a2.plot(ds["frequency"], sub["measured_fluid_phase"], marker, mfc="none", color=line.get_color())
+        phase = sub["measured_fluid_phase"].values
+        a2.plot(w[~small[i]], phase[~small[i]], marker, mfc="none", color=line.get_color())
+        a2.plot(w[small[i]], phase[small[i]], marker, mfc="none", color=line.get_color(), alpha=0.35)
         if "free_damping_theory_curve_rao" in ds:
             a1.plot(wf, sub["free_damping_theory_curve_rao"] / scale, "--", lw=0.9, color=line.get_color(),
                     label=rf"theory, $\xi_t$ fitted {float(sub['fitted_damping_ratio']):.3f} ({amp:g} deg)")
@@ -563,6 +611,17 @@ def tank_validation_figure(ds):
         notes.append(rf"Dashed: $\xi_t$ fitted, with its own roll axis "
                      f"{-float(ds['free_damping_duct_height_above_roll_axis']):.3f} m above the duct (points shown with the "
                      "calibrated one).")
+    if "peak_ratio" in ds:
+        above = ", ".join(f"{100 * (1 / r - 1):.0f} % ({a:g} deg)" for a, r in zip(ds["amplitude"].values, ds["peak_ratio"].values))
+        notes.append(f"The theory's peak is above the measured one by {above}: Lloyd's linear model with the decay "
+                     r"test's $\xi_t$ damps the resonance too little; the duct's losses grow with the flow speed, so the "
+                     "measured tank is more damped near resonance and at larger roll (docs/theory.md section 9).")
+    if small.any():
+        where = ds["frequency"].values[small.any(axis=0)]
+        notes.append(f"Faded: the fluid moment below {100 * SMALL_SHARE:g} % of the measured total (from {where.min():g} "
+                     "rad/s) is the small difference of large measured moments (total - empty - frozen fluid): a 1 % "
+                     "error of the total is a fifth of it or more and can turn its phase by 10 deg or more, so these "
+                     "phases do not test the theory.")
     if ds.attrs.get("identical_tables", "none") != "none":
         notes.append(f"Tables {ds.attrs['identical_tables']} print identical numbers.")
     title = "CEHIPAR U-tank against its measurements (Ribeiro e Silva et al. 2011, Fig. 7)"
@@ -634,8 +693,12 @@ def tank_tuning_figure(ds):
     fig.colorbar(cs, ax=ax, label="reduction of the peak roll RAO [%]")
     if finite.size:
         i, j = np.unravel_index(np.nanargmax(values), values.shape)
+        edges = [text for at, last, text in ((j, x.size - 1, "fluid mass"), (i, y.size - 1, "tuning"))
+                 if at in (0, last) and last > 0]
+        bound = (f"; on the grid's edge in {' and '.join(edges)}: a bound, the reduction may grow beyond it"
+                 if edges else "")
         ax.plot(x[j], y[i], "D", ms=6, mfc="w", mec="k", mew=1.0, clip_on=False,
-                label=f"best on this grid: {values[i, j]:.0f} % (tuning {y[i]:.2f}, {x[j]:.1f} %)")
+                label=f"best on this grid: {values[i, j]:.0f} % (tuning {y[i]:.2f}, {x[j]:.1f} %){bound}")
     if "design_tuning_ratio" in ds.attrs:
         td, md = ds.attrs["design_tuning_ratio"], 100 * ds.attrs["design_mass_ratio"]
         ax.plot(md, td, "*", ms=14, mfc="w", mec="k", mew=1.0,
@@ -647,7 +710,7 @@ def tank_tuning_figure(ds):
     ax.set_ylabel(r"tank tuning $\omega_t/\omega_4$ (physical formula; $\omega_4$ fluid frozen)")
     ax.set_title("U-tank tuning study: linear ship + tank in regular beam seas,\nthe tank resized at each point "
                  "(duct height for the tuning, length for the mass)", fontsize=9)
-    ax.legend(fontsize=7.5, loc="lower right")
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=7.5, loc="outside lower center", frameon=False)  # off the data
     return fig
 
 
@@ -680,16 +743,17 @@ def decay_analysis_figure(t, angle, ds, unit):
     a1.plot(times, (ds["extremum_value"].values + ds["baseline"].values) * scale, "r.", ms=4, label="extrema")
     a1.plot(times, ds["baseline"].values * scale, "b-", lw=0.8, label="baseline")
     a1.legend(fontsize=7)
-    tau_m = ds["mean_amplitude"].values
-    a2.plot(tau_m * scale, ds["decrement"].values * scale, "ko", mfc="none", label="half cycles")
-    grid = np.linspace(0, tau_m.max() * 1.05, 100)
+    mean_amplitude = ds["mean_amplitude"].values
+    a2.plot(mean_amplitude * scale, ds["decrement"].values * scale, "ko", mfc="none", label="half cycles")
+    grid = np.linspace(0, mean_amplitude.max() * 1.05, 100)
     fit = float(ds["a1"]) * grid + float(ds["a2"]) * grid**2
     if "a3" in ds:
         fit = fit + float(ds["a3"]) * grid**3
     a2.plot(grid * scale, fit * scale, "k-", label="fit (eq. 15)")
     a2.legend(fontsize=7)
-    a2.set_xlabel(rf"mean amplitude $\tau_m$ [{unit}]")
-    a2.set_ylabel(rf"decrement per half cycle $\delta\tau$ [{unit}]")
+    # x: the recorded angle, a roll or a tank's fluid angle alike (eq. 13 is written for the tank's tau)
+    a2.set_xlabel(rf"mean amplitude $x_m$ of the recorded angle $x$ [{unit}]")
+    a2.set_ylabel(rf"decrement per half cycle $\delta x$ [{unit}]")
     title = f"p1 = {float(ds['p1']):.4g} 1/s, p2 = {float(ds['p2']):.4g} 1/rad"
     if "p3" in ds:
         title += f", p3 = {float(ds['p3']):.4g} s/rad$^2$"
@@ -809,15 +873,30 @@ def gm_along_wave(ds, path):
     return _save(gm_along_wave_figure(ds), path)
 
 
+def _loading_text(ds) -> str:
+    """The loading a GZ curve (:func:`shiproll.studies.hull.gz_curve`) is of: displacement, draft, KG."""
+    inputs = _inputs(ds)
+    parts = []
+    if np.isfinite(ds.attrs.get("displacement", math.nan)):
+        parts.append(f"displacement {ds.attrs['displacement'] / 1000:.4g} t")
+    if "draft" in inputs:
+        parts.append(f"calm-water draft {inputs['draft']:.3f} m")
+    if "kg" in inputs:
+        parts.append(f"KG {inputs['kg']:.3f} m")
+    return "loading: " + ", ".join(parts) if parts else ""
+
+
 def gz_calm_crest_trough_figure(curves, labels, title):
-    """GZ curves of one loading in calm water, on a crest and in a trough, one per Dataset."""
+    """GZ curves of one loading in calm water, on a crest and in a trough, one per Dataset; the
+    loading (displacement, draft, KG) under the title."""
     fig, ax = _new((7.5, 5.0))
     for ds, label, style in zip(curves, labels, ("k-", "b--", "r-.", "g:")):
         ax.plot(ds["heel"], ds["gz"], style, label=f"{label} (GM {ds.attrs['gm']:.3f} m)")
     ax.axhline(0, color="0.6", lw=0.8)
     ax.set_xlabel("heel [deg]")
     ax.set_ylabel("righting arm GZ [m]")
-    ax.set_title(_wrap(title, 95), fontsize=9)
+    loading = _loading_text(curves[0])
+    ax.set_title(_wrap(title, 95) + (f"\n{loading}" if loading else ""), fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return fig
@@ -900,6 +979,10 @@ def restoring_fit(ds, path):
 # --- the coupled model of Neves et al. (2007) ----------------------------------------------------
 
 _STATE_COLOURS = {2: ("tab:red", "xx", "capsized"), 3: ("0.45", "..", "numerical failure")}
+# the unstable area counts cells in (w_e/w4, A_w [m]): its unit is that of the product
+AREA_UNIT = r"$\omega_e/\omega_4$ × m"
+_RUN_COLOURS = ("k", "tab:blue", "tab:orange", "tab:green")
+_RUN_STYLES = ("-", "--", "-.", ":")
 
 
 def _ship_label(name: str) -> str:
@@ -907,18 +990,63 @@ def _ship_label(name: str) -> str:
     return name if "representative" in name else f"{name} (representative ship)"
 
 
-def coupled_time_series_figure(datasets, labels=None, title=None):
+def _area_text(area, unbroken: bool = False) -> str:
+    """'unstable area 0.07 (w_e/w4 x m)'; ``unbroken``: kept on one line by :func:`_wrap`."""
+    text = f"unstable area {float(area):.3g} ({AREA_UNIT})"
+    return text.replace(" ", "\u00a0") if unbroken else text
+
+
+def _encounter_period(ds) -> float:
+    """The run's encounter period [s]: from its attrs, else from w_e/w4 and w4 of its inputs, else
+    a hundredth of the record (only to size the envelope's windows)."""
+    inputs = _inputs(ds)
+    we = ds.attrs.get("encounter_frequency", inputs.get("frequency_ratio", math.nan) * inputs.get("natural_frequency", math.nan))
+    t = ds["time"].values
+    return 2 * math.pi / we if np.isfinite(we) and we > 0 else (t[-1] - t[0]) / 100.0
+
+
+def _envelope(t, values, window):
+    """(window centres, lowest, highest) of ``values`` over successive windows of ``window`` s, the
+    last one lengthened to the end of the record (a short last window would miss the extremes)."""
+    count = max(int((t[-1] - t[0]) // window), 1)
+    edges = t[0] + window * np.arange(count + 1.0)
+    edges[-1] = t[-1]
+    which = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, count - 1)
+    low = np.array([values[which == k].min() for k in range(count)])
+    high = np.array([values[which == k].max() for k in range(count)])
+    return 0.5 * (edges[:-1] + edges[1:]), low, high
+
+
+def _run_text(ds, label) -> str:
+    outcome = ds.attrs.get("state", "")
+    amplitude = ds.attrs.get("roll_amplitude_deg", math.nan)
+    steady = (", the roll decays" if outcome == "stable" else
+              f", steady roll amplitude {amplitude:.3g} deg" if np.isfinite(amplitude) else "")
+    text = f"{mathtext(label)}: {outcome}{steady}"
+    event = ds.attrs.get("event_time", math.nan)
+    if outcome == "capsized" and np.isfinite(event):
+        text += f", capsized at t = {event:.0f} s (|roll| reached {ds.attrs.get('capsize_angle_deg', math.nan):.0f} deg)"
+    return text
+
+
+def coupled_time_series_figure(datasets, labels=None, title=None, subject="heave, roll and pitch in regular head seas"):
     """Heave, roll, pitch and tank fluid angle of the coupled model against time (Neves et al.
-    (2007) Figs. 5-6 in kind), several runs overlaid (e.g. with and without tank).
+    (2007) Figs. 5-6 in kind), several runs overlaid (e.g. with and without tank): on the left the
+    whole record as its envelope (lowest and highest value over each two encounter periods, so that
+    a long record of fast oscillations does not fill the axes), on the right the last six encounter
+    periods as they are; one legend for all panels, one entry per run with its outcome.
 
     Parameters
     ----------
     datasets : xarray.Dataset or sequence of xarray.Dataset
-        Results of :func:`shiproll.studies.coupled.simulate`; a run without tank has no tank panel line.
+        Results of :func:`shiproll.studies.coupled.simulate`; the tank panel is drawn only when a
+        run has a tank.
     labels : sequence of str or None
-        One legend entry per run; default its tank and outcome.
+        One legend entry per run; default its tank.
     title : str or None
-        Default: the ship, the wave and the paper's figure.
+        Default: the ship, ``subject``, the wave and the paper's figure.
+    subject : str
+        What the runs compare, in the default title.
 
     Returns
     -------
@@ -926,49 +1054,63 @@ def coupled_time_series_figure(datasets, labels=None, title=None):
     """
     runs = [datasets] if hasattr(datasets, "data_vars") else list(datasets)
     first = _inputs(runs[0])
+    with_tank = [_inputs(ds).get("tank", "none") != "none" for ds in runs]
     if labels is None:
-        labels = [f"{'no tank' if _inputs(ds).get('tank', 'none') == 'none' else 'with tank ' + str(_inputs(ds)['tank'])}"
-                  for ds in runs]
-    fig, axes = _new((10.5, 8.6), 4, 1, sharex=True)
-    panels = (("heave", 1.0, "heave, up [m]"), ("roll", 180 / np.pi, "roll, port up [deg]"),
-              ("pitch", 180 / np.pi, "pitch, bow down [deg]"), ("tank", 180 / np.pi, "tank fluid angle [deg]"))
-    styles = ("k", "tab:blue", "tab:orange", "tab:green")
-    for ds, label, style in zip(runs, labels, styles):
-        outcome = ds.attrs.get("state", "")
-        amplitude = ds.attrs.get("roll_amplitude_deg", math.nan)
-        steady = (", the roll decays" if outcome == "stable" else
-                  f", steady roll amplitude {amplitude:.3g} deg" if np.isfinite(amplitude) else "")
-        text = f"{label}: {outcome}{steady}"
-        event = ds.attrs.get("event_time", math.nan)
-        if outcome == "capsized" and np.isfinite(event):
-            text += f", capsized at t = {event:.0f} s (|roll| reached {ds.attrs.get('capsize_angle_deg', math.nan):.0f} deg)"
+        labels = ["no tank" if not tank else f"with tank {_inputs(ds)['tank']}" for ds, tank in zip(runs, with_tank)]
+    panels = [("heave", 1.0, "heave, up [m]"), ("roll", 180 / np.pi, "roll, port up [deg]"),
+              ("pitch", 180 / np.pi, "pitch, bow down [deg]")]
+    if any(with_tank):
+        panels.append(("tank", 180 / np.pi, "tank fluid angle [deg]"))
+    fig = plt.figure(figsize=(11.5, 2.1 * len(panels) + 1.6), layout="constrained")
+    grid = fig.add_gridspec(len(panels), 2, width_ratios=[2.3, 1])
+    whole = [fig.add_subplot(grid[0, 0])]
+    whole += [fig.add_subplot(grid[k, 0], sharex=whole[0]) for k in range(1, len(panels))]
+    close = [fig.add_subplot(grid[0, 1])]
+    close += [fig.add_subplot(grid[k, 1], sharex=close[0]) for k in range(1, len(panels))]
+    period = _encounter_period(runs[0])
+    end = max(float(ds["time"].values[-1]) for ds in runs)
+    handles = []
+    for k, (ds, label, tank) in enumerate(zip(runs, labels, with_tank)):
+        colour, style = _RUN_COLOURS[k % len(_RUN_COLOURS)], _RUN_STYLES[k % len(_RUN_STYLES)]
         t = ds["time"].values
-        for ax, (name, scale, _) in zip(axes, panels):
-            values = ds[name].values * scale
-            if name == "tank" and _inputs(ds).get("tank", "none") == "none":
+        recent = t >= end - 6 * period
+        for ax, zoom, (name, scale, _) in zip(whole, close, panels):
+            if name == "tank" and not tank:
                 continue
-            later = {"alpha": 0.75} if style != styles[0] else {}  # the first run stays visible behind the others
-            ax.plot(t, values, lw=0.8, color="k" if style == styles[0] else style, label=text if name == "roll" else None,
-                    **later)
-    for ax, (_, _, ylabel) in zip(axes, panels):
+            values = ds[name].values * scale
+            centres, low, high = _envelope(t, values, 2 * _encounter_period(ds))
+            ax.fill_between(centres, low, high, color=colour, alpha=0.12, lw=0)
+            ax.plot(centres, low, style, color=colour, lw=0.9)
+            ax.plot(centres, high, style, color=colour, lw=0.9)
+            zoom.plot(t[recent], values[recent], style, color=colour, lw=1.0)
+        handles.append(Line2D([], [], color=colour, ls=style, lw=1.2, label=_run_text(ds, label)))
+    for ax, zoom, (_, _, ylabel) in zip(whole, close, panels):
         ax.set_ylabel(ylabel, fontsize=8)
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time [s]")
-    axes[1].legend(fontsize=7.5, loc="upper left")
+        for a in (ax, zoom):
+            a.grid(alpha=0.3)
+            a.tick_params(labelsize=7.5)
+        ax.axvspan(end - 6 * period, end, color="0.9", lw=0, zorder=0)
+    for a in whole[:-1] + close[:-1]:
+        a.tick_params(labelbottom=False)
+    whole[0].set_title("the whole record: envelope over each two encounter periods (shaded: the close-up)", fontsize=8.5)
+    close[0].set_title("close-up: the last six encounter periods", fontsize=8.5)
+    whole[-1].set_xlabel("time [s]")
+    close[-1].set_xlabel("time [s]", fontsize=8)
+    fig.legend(handles=handles, loc="outside lower center", ncols=1, fontsize=8, frameon=False)
     if title is None:
         ship = _ship_label(first.get("ship", "ship"))
-        title = (f"{ship}: heave, roll and pitch in regular head seas, Fn {first.get('froude_number', math.nan):.2f}, "
+        title = (f"{ship}: {subject}, Fn {first.get('froude_number', math.nan):.2f} head seas, "
                  f"$\\omega_e/\\omega_4$ = {first.get('frequency_ratio', math.nan):.3g}, "
                  f"$A_w$ = {first.get('wave_amplitude', math.nan):.3g} m, from "
                  f"{_settings_of(runs[0]).get('initial_heel_deg', math.nan):.3g} deg heel "
                  "(Neves et al. (2007) Figs. 5-6 in kind)")
-    fig.suptitle(_wrap(title, 120), fontsize=9.5)
+    fig.suptitle(_wrap(mathtext(title), 120), fontsize=9.5)
     return fig
 
 
-def coupled_time_series(datasets, path, labels=None, title=None):
+def coupled_time_series(datasets, path, labels=None, title=None, subject="heave, roll and pitch in regular head seas"):
     """Write :func:`coupled_time_series_figure` to ``path`` (PNG); returns the path."""
-    return _save(coupled_time_series_figure(datasets, labels, title), path)
+    return _save(coupled_time_series_figure(datasets, labels, title, subject), path)
 
 
 def _settings_of(ds) -> dict:
@@ -984,26 +1126,90 @@ def _map_axes(ax):
     ax.grid(alpha=0.25)
 
 
-def _boundary(ax, ds, state, **kw):
-    """The contour state >= 1 (unstable, capsized or failed) of one map; False if the map has none."""
+def cell_edges(centres) -> np.ndarray:
+    """The edges of the cells around grid points ``centres`` (sorted): midway between neighbours,
+    half a spacing beyond the first and the last (as ``pcolormesh(shading="nearest")`` draws them)."""
+    c = np.asarray(centres, dtype=float)
+    if c.size == 1:
+        half = 0.5 * (abs(c[0]) or 1.0) * 0.1
+        return np.array([c[0] - half, c[0] + half])
+    middle = 0.5 * (c[1:] + c[:-1])
+    return np.concatenate([[c[0] - (middle[0] - c[0])], middle, [c[-1] + (c[-1] - middle[-1])]])
+
+
+def cell_outlines(x, y, mask) -> list[np.ndarray]:
+    """The outlines of the cells where ``mask`` (shape (y, x)) is true, along the cell edges of
+    :func:`cell_edges`: closed loops of (x, y) vertices (the first repeated last), counter-clockwise
+    around the marked cells (clockwise around holes), closed along the grid's edge where the marked
+    cells reach it."""
+    mask = np.asarray(mask, dtype=bool)
+    ny, nx = mask.shape
+    padded = np.pad(mask, 1)
+    outgoing = {}  # lattice vertex (row, column) -> the boundary edges leaving it, marked cells on the left
+    for i, j in zip(*np.nonzero(mask)):
+        p, q = i + 1, j + 1
+        for neighbour, start, stop in (((p - 1, q), (i, j), (i, j + 1)), ((p, q + 1), (i, j + 1), (i + 1, j + 1)),
+                                       ((p + 1, q), (i + 1, j + 1), (i + 1, j)), ((p, q - 1), (i + 1, j), (i, j))):
+            if not padded[neighbour]:
+                outgoing.setdefault(start, []).append(stop)
+    xe, ye = cell_edges(x), cell_edges(y)
+    loops = []
+    while outgoing:
+        start = next(iter(outgoing))
+        vertices, here = [start], start
+        while True:  # every vertex has as many edges in as out: the walk comes back to its start
+            ahead = outgoing[here].pop()
+            if not outgoing[here]:
+                del outgoing[here]
+            vertices.append(ahead)
+            here = ahead
+            if here == start:
+                break
+        points = np.array([(xe[j], ye[i]) for i, j in vertices])
+        before, after = points[1:-1] - points[:-2], points[2:] - points[1:-1]
+        turns = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0] != 0  # drop the middles of straight runs
+        loops.append(points[np.r_[True, turns, True]])
+    return loops
+
+
+def _draw_outlines(ax, ds, state, colour, lw, ls="-") -> bool:
+    """The outlines of the cells with state >= 1 (unstable, capsized or failed) of one map, drawn
+    along the cell edges; False if the map has none."""
     x, y = ds["frequency_ratio"].values, ds["wave_amplitude"].values
-    mask = (np.asarray(state) >= 1).astype(float)
-    if x.size < 2 or y.size < 2 or not mask.any() or mask.all():
-        return False
-    ax.contour(x, y, mask, levels=[0.5], **kw)
-    return True
+    loops = cell_outlines(x, y, np.asarray(state) >= 1)
+    for loop in loops:
+        ax.plot(loop[:, 0], loop[:, 1], ls, color=colour, lw=lw, gid="stability boundary")
+    return bool(loops)
 
 
-def stability_map_figure(ds):
+def map_value_range(datasets) -> tuple[float, float]:
+    """One colour range for several limits-of-stability maps (with and without a tank, say), so
+    that the same colour means the same value on each: the steady roll amplitude [deg] from 0 to
+    the largest of all, or the largest Floquet multiplier over the range of all (1 inside it)."""
+    floquet = any("largest_multiplier" in ds for ds in datasets)
+    values = np.concatenate([(ds["largest_multiplier"].values if floquet else np.degrees(ds["roll_amplitude"].values)).ravel()
+                             for ds in datasets])
+    finite = values[np.isfinite(values)]
+    if floquet:
+        low, high = (float(finite.min()), float(finite.max())) if finite.size else (0.9, 1.1)
+        return min(low, 1.0 - 1e-3), max(high, 1.0 + 1e-3)
+    return 0.0, max(float(finite.max()) if finite.size else 0.0, 1.0)
+
+
+def stability_map_figure(ds, value_range=None):
     """Limits of stability over (w_e/w4, A_w) (Neves et al. (2007) Figs. 7-11 in kind) from
     :func:`shiproll.studies.coupled.stability_map`: the steady roll amplitude in colour (time
-    domain) or the largest Floquet multiplier (``method = "floquet"``), the stability boundary
-    (state >= 1) as a black line, capsized and failed points hatched.
+    domain) or the largest Floquet multiplier (``method = "floquet"``), the outline of the unstable
+    cells (state >= 1) in black along the cell edges, capsized and failed points hatched, the points
+    whose motion left the restoring's fit box marked; a map without an unstable cell says so.
 
     Parameters
     ----------
     ds : xarray.Dataset
         The result of :func:`shiproll.studies.coupled.stability_map`.
+    value_range : (float, float) or None
+        The colour scale's (lowest, highest), shared by maps to be compared (:func:`map_value_range`);
+        default this map's own range.
 
     Returns
     -------
@@ -1018,12 +1224,13 @@ def stability_map_figure(ds):
         values, label = ds["largest_multiplier"].values, "largest Floquet multiplier modulus [-] (> 1 unstable)"
     else:
         values, label = np.degrees(ds["roll_amplitude"].values), "steady roll amplitude [deg]"
+    low, high = value_range if value_range is not None else map_value_range([ds])
     if np.isfinite(values).any():
-        mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(values), shading="nearest", cmap="viridis")
+        mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(values), shading="nearest", cmap="viridis", vmin=low, vmax=high)
         fig.colorbar(mesh, ax=ax, label=label)
     handles = []
-    if _boundary(ax, ds, state, colors="k", linewidths=1.4):
-        handles.append(Line2D([], [], color="k", lw=1.4, label="stability boundary (unstable, capsized or failed inside)"))
+    if x.size > 1 and y.size > 1 and _draw_outlines(ax, ds, state, "k", 1.6):
+        handles.append(Line2D([], [], color="k", lw=1.6, label="stability boundary: unstable, capsized or failed cells inside"))
     for code, (colour, hatch, what) in _STATE_COLOURS.items():
         where = state == code
         if where.any():
@@ -1033,6 +1240,17 @@ def stability_map_figure(ds):
                     mfc="none", mec=colour, ms=5, ls="none")
             handles.append(Line2D([], [], marker="s", mfc="none", mec=colour, ls="none",
                                   label=f"{what}: {int(where.sum())} of {state.size} points"))
+    if "outside_fit_box" in ds and (ds["outside_fit_box"].values == 1).any():
+        outside = ds["outside_fit_box"].values == 1
+        ax.plot(np.broadcast_to(x, state.shape)[outside], np.broadcast_to(y[:, None], state.shape)[outside], ".",
+                color="w", mec="0.3", mew=0.4, ms=4, ls="none")
+        handles.append(Line2D([], [], marker=".", color="w", mec="0.3", mew=0.4, ms=6, ls="none",
+                              label=f"motion outside the restoring's fit box (polynomial extrapolated): "
+                                    f"{int(outside.sum())} of {state.size} points"))
+    if not (state >= 1).any():
+        ax.text(0.5, 0.5, f"no unstable cell on this {x.size} x {y.size} grid:\na disturbed roll dies out at every point",
+                transform=ax.transAxes, ha="center", va="center", fontsize=10,
+                bbox={"boxstyle": "round", "facecolor": "w", "alpha": 0.85, "edgecolor": "0.6"})
     _map_axes(ax)
     if handles:
         ax.legend(handles=handles, fontsize=7.5, loc="upper left")
@@ -1041,21 +1259,23 @@ def stability_map_figure(ds):
     how = "Floquet onset, upright heave-pitch response" if floquet else (
         f"time domain from {settings.get('initial_heel_deg', math.nan):.3g} deg heel, "
         f"{settings.get('periods', '?')} encounter periods")
-    ax.set_title(_wrap(f"Limits of stability (Neves et al. (2007) Figs. 7-11 in kind): {ship}, "
-                       f"{'no tank' if tank == 'none' else 'tank ' + str(tank)}, Fn {inputs.get('froude_number', math.nan):.2f} "
-                       f"head seas; {how}; unstable area {ds.attrs.get('unstable_area', math.nan):.3g} m", 95), fontsize=8.5)
+    ax.set_title(_wrap(mathtext(f"Limits of stability (Neves et al. (2007) Figs. 7-11 in kind): {ship}, "
+                                f"{'no tank' if tank == 'none' else 'tank ' + str(tank)}, "
+                                f"Fn {inputs.get('froude_number', math.nan):.2f} head seas; {how}; ")
+                       + _area_text(ds.attrs.get("unstable_area", math.nan), unbroken=True), 95), fontsize=8.5)
     return fig
 
 
-def stability_map(ds, path):
+def stability_map(ds, path, value_range=None):
     """Write :func:`stability_map_figure` of ``ds`` to ``path`` (PNG); returns the path."""
-    return _save(stability_map_figure(ds), path)
+    return _save(stability_map_figure(ds, value_range), path)
 
 
 def stability_boundaries_figure(ds):
     """The stability boundaries (state >= 1) of one set of maps on one axes (Neves et al. (2007)
-    Figs. 7-11 in kind), from :func:`shiproll.studies.neves2007.map_set`; each map's unstable area in
-    the legend, the tuning convention in the caption.
+    Figs. 7-11 in kind), from :func:`shiproll.studies.neves2007.map_set`, each the outline of its
+    unstable cells along the cell edges; each map's unstable area in the legend, the tuning
+    convention in the caption.
 
     Parameters
     ----------
@@ -1071,22 +1291,24 @@ def stability_boundaries_figure(ds):
     colours = plt.cm.plasma(np.linspace(0.0, 0.85, ds[parameter].size))
     handles = []
     names = {"froude_number": "Fn {:.2f}", "tuning_ratio": r"$\omega_t/\omega_4$ = {:.2f}", "mass_ratio": "fluid {:.0%}"}
+    x, y = ds["frequency_ratio"].values, ds["wave_amplitude"].values
     for i, value in enumerate(ds[parameter].values):
         one = ds.isel({parameter: i})
-        drawn = _boundary(ax, one, one["state"].values, colors=[colours[i]], linewidths=1.5)
-        text = names[parameter].format(value) + f": unstable area {float(one['unstable_area']):.3g} m"
-        handles.append(Line2D([], [], color=colours[i], lw=1.5, ls="-" if drawn else ":",
-                              label=text + ("" if drawn else " (no boundary on this grid)")))
-    x, y = ds["frequency_ratio"].values, ds["wave_amplitude"].values
-    ax.set_xlim(x.min(), x.max() if x.max() > x.min() else x.min() + 1)
-    ax.set_ylim(y.min(), y.max() if y.max() > y.min() else y.min() + 1)
+        style = _RUN_STYLES[i % len(_RUN_STYLES)]  # outlines on the same cell edges stay apart by their dashes
+        drawn = x.size > 1 and y.size > 1 and _draw_outlines(ax, one, one["state"].values, colours[i], 1.5, style)
+        text = names[parameter].format(value) + ": " + _area_text(one["unstable_area"])
+        handles.append(Line2D([], [], color=colours[i], lw=1.5, ls=style if drawn else ":",
+                              label=text + ("" if drawn else " (no unstable cell on this grid)")))
+    xe, ye = cell_edges(x), cell_edges(y)
+    ax.set_xlim(xe[0], xe[-1])
+    ax.set_ylim(ye[0], ye[-1])
     _map_axes(ax)
     ax.legend(handles=handles, fontsize=7.5, loc="upper left")
     inputs = _inputs(ds)
-    ax.set_title(_wrap(f"{ds.attrs.get('figure', 'Limits of stability')}: {_ship_label(inputs.get('ship', 'ship'))}, "
-                       f"{ds.attrs.get('tank', '')}; fixed {ds.attrs.get('fixed', 'none')}; unstable (or capsized) "
-                       "inside each line", 95), fontsize=8.5)
-    _caption(fig, f"tank tuning convention: {ds.attrs.get('tuning_convention', '')}", 120)
+    ax.set_title(_wrap(mathtext(f"{ds.attrs.get('figure', 'Limits of stability')}: {_ship_label(inputs.get('ship', 'ship'))}, "
+                                f"{ds.attrs.get('tank', '')}; fixed {ds.attrs.get('fixed', 'none')}; unstable (or capsized) "
+                                "inside each line"), 95), fontsize=8.5)
+    _caption(fig, mathtext(f"tank tuning convention: {ds.attrs.get('tuning_convention', '')}"), 120)
     return fig
 
 
@@ -1208,19 +1430,22 @@ def sgisc_level1_against_kg_figure(ds, loading_kg=None, level2=None):
         ratio = ds["ratio"].sel(route=route).values
         if not np.isfinite(ratio).any():
             continue
+        ax.plot(kg, ratio, style, label=rf"$\delta GM_1/GM$, {route} route")
         critical = ds.attrs.get(f"critical_kg_{route}", math.nan)
-        label = f"dGM1/GM, {route} route" + (f": vulnerable above KG = {critical:.3f} m" if math.isfinite(critical) else "")
-        ax.plot(kg, ratio, style, label=label)
         if math.isfinite(critical):
-            ax.axvline(critical, color=style[0], lw=0.8, ls=":")
-    ax.plot(kg, ds["r_pr"].sel(route="simplified").values, "r--", label="R_PR (limit)")
+            ax.axvline(critical, color=style[0], lw=0.9, ls=":",
+                       label=f"{route} route: vulnerable above KG = {critical:.3f} m")
+    r_pr = ds["r_pr"].sel(route="simplified").values
+    ax.plot(kg, r_pr, "r--", label=r"$R_{PR}$ (limit)")
     if loading_kg is not None:
         ax.axvline(loading_kg, color="0.4", lw=1.2, label=f"the loading's KG = {loading_kg:.3f} m")
     ax.set_xlabel("KG, height of G above the baseline [m]")
-    ax.set_ylabel("Level 1: dGM1 / GM [-]")
-    ax.set_ylim(0, min(1.0, 1.2 * np.nanmax(ds["ratio"].values)))
+    ax.set_ylabel(r"Level 1: $\delta GM_1/GM$ [-]")
+    drawn = np.concatenate([ds["ratio"].values.ravel(), r_pr.ravel()])
+    drawn = drawn[np.isfinite(drawn)]
+    ax.set_ylim(0, 1.08 * float(drawn.max()) if drawn.size and drawn.max() > 0 else 1.0)  # every curve inside
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     what = "Level 1" if level2 is None else "Levels 1 and 2"
     ax.set_title(_wrap(f"IMO second-generation criteria, parametric roll {what} against KG: "
                        f"{json.loads(ds.attrs.get('inputs', '{}')).get('hull', 'hull')}", 90), fontsize=9)
@@ -1229,8 +1454,8 @@ def sgisc_level1_against_kg_figure(ds, loading_kg=None, level2=None):
         k2 = level2["kg"].values
         ax2.plot(k2, level2["c1"].values, "k.-", label="C1 (GM on the 16 wave cases)")
         ax2.plot(k2, level2["c2"].values, "b.-", label="C2 (roll in the effective wave > 25 deg)")
-        ax2.axhline(level2.attrs["r_pr1"], color="k", ls="--", lw=0.8, label=f"R_PR1 = {level2.attrs['r_pr1']:g}")
-        ax2.axhline(level2.attrs["r_pr2"], color="b", ls="--", lw=0.8, label=f"R_PR2 = {level2.attrs['r_pr2']:g}")
+        ax2.axhline(level2.attrs["r_pr1"], color="k", ls="--", lw=0.8, label=f"$R_{{PR1}}$ = {level2.attrs['r_pr1']:g}")
+        ax2.axhline(level2.attrs["r_pr2"], color="b", ls="--", lw=0.8, label=f"$R_{{PR2}}$ = {level2.attrs['r_pr2']:g}")
         vulnerable = level2["vulnerable"].values == 1
         if vulnerable.any():
             ax2.plot(k2[vulnerable], np.zeros(vulnerable.sum()), "rv", ms=8, label="vulnerable at Level 2 (C1 and C2 above)")
@@ -1270,24 +1495,33 @@ def design_trade_off_figure(ds):
     """
     fig, ax = _new((7.4, 4.8))
     units = ds["objective"].attrs.get("units", "m")
-    feasible = ds["status"].values == 0
+    shown_units = AREA_UNIT if units == "m" else units  # an unstable area is in (w_e/w4) x m
+    objective = ds["objective"].values
+    shown = (ds["status"].values == 0) & np.isfinite(objective)
     tonnes = ds["fluid_mass"].values / 1000.0
-    ax.plot(tonnes[feasible], ds["objective"].values[feasible], "o", color="0.6", ms=4, ls="none",
-            label=f"designs evaluated ({int(feasible.sum())})")
+    left_out = ds.sizes["design"] - int(shown.sum())
+    reasons = [text for code, text in ((1, "do not fit the ship"), (2, "are over the deadweight limit"))
+               if (ds["status"].values == code).any()]
+    if ((ds["status"].values == 0) & ~np.isfinite(objective)).any():
+        reasons.append("have no finite objective")
+    ax.plot(tonnes[shown], objective[shown], "o", color="0.45", mec="w", mew=0.6, ms=5, ls="none", zorder=5,
+            label=f"designs evaluated: {int(shown.sum())} shown" + (
+                f", {left_out} not shown (they {' or '.join(reasons)})" if left_out else ""))
     ax.plot(ds["front_fluid_mass"].values / 1000.0, ds["front_objective"].values, "-", color="C0", lw=1.8,
             drawstyle="steps-post", label="trade-off front: least objective with at most this fluid mass")
     ax.axhline(float(ds["no_tank_objective"]), color="k", ls="--", lw=1.2,
-               label=f"no tank: {float(ds['no_tank_objective']):.3g} {units}")
+               label=f"no tank: {float(ds['no_tank_objective']):.3g} {shown_units}")
     limit = float(ds["max_mass_ratio"]) * float(ds["displacement"]) / 1000.0
     ax.axvline(limit, color="0.3", ls=":", lw=1.2, label=f"deadweight limit {limit:.3g} t")
-    if "best_design" in ds:
-        ax.plot(float(ds["best_fluid_mass"]) / 1000.0, float(ds["best_objective"]), "*", color="C3", ms=14,
-                label=f"best: w_t/w4 {float(ds['best_tuning_ratio']):.3g}, {100 * float(ds['best_mass_ratio']):.3g} % mass, "
-                      f"eta_t {float(ds['best_damping_ratio']):.3g}")
+    if "best_design" in ds:  # an open star around the best design's point, which stays visible inside it
+        ax.plot(float(ds["best_fluid_mass"]) / 1000.0, float(ds["best_objective"]), "*", mfc="none", mec="C3", mew=1.4,
+                ms=17, ls="none", zorder=4,
+                label=rf"best (ringed): $\omega_t/\omega_4$ {float(ds['best_tuning_ratio']):.3g}, "
+                      rf"{100 * float(ds['best_mass_ratio']):.3g} % mass, $\eta_t$ {float(ds['best_damping_ratio']):.3g}")
     what = ds.attrs.get("objective", "objective").replace("_", " ")
     ax.set_xlabel("tank fluid mass [t]")
-    ax.set_ylabel(f"{what} over the speeds [{units}]")
-    values = np.append(ds["objective"].values[feasible], float(ds["no_tank_objective"]))
+    ax.set_ylabel(f"{what} over the speeds [{shown_units}]")
+    values = np.append(objective[shown], float(ds["no_tank_objective"]))
     finite = values[np.isfinite(values)]
     if units == "m":  # an area: from 0, with room above the no-tank level for the legend
         top = float(finite.max()) if finite.size else 0.0
@@ -1302,7 +1536,7 @@ def design_trade_off_figure(ds):
     ax.set_title(_wrap(f"Tank design search ({ds.attrs.get('method', '')} maps): {what} against fluid mass, Fn {speeds}", 90),
                  fontsize=9)
     measure = ("the unstable area of the limits-of-stability maps" if units == "m" else
-               "the largest Floquet growth rate w_e ln|mu| / 2 pi over the cells of its onset maps (negative: every "
+               r"the largest Floquet growth rate $\omega_e \ln|\mu| / 2\pi$ over the cells of its onset maps (negative: every "
                "cell stable, a disturbed roll dying out at least that fast; the more negative, the wider the margin)")
     _caption(fig, f"Each grey point is one tank design (tuning, fluid mass, damping) mapped at every speed; its {what} is "
                   f"{measure}, over the speeds. The line is the smallest value "

@@ -93,6 +93,7 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
         attrs={**provenance("gz_curve", {"hull": geom.name, "kg": kg, "draft": base["draft"], "density": density,
                                          "free_trim": free_trim, "wave": wave},
                             {"integration": "trapezoid over stations, exact polygons"}),
+               "displacement": volume * density,
                "gm": base["gm"] if wave is None else gm_on_wave(offsets, kg, wave, base["draft"], density),
                "problems": "; ".join(problems) or "none"},
     )

@@ -486,22 +486,113 @@ def stability_chart(
 
 
 def threshold_curve(frequency_ratios, damping_ratio: float, h_max: float = H_MAX_DEFAULT,
-                    settings: HillSettings = DEFAULT_SETTINGS) -> xr.Dataset:
-    """Critical h = dGM/GM against w_e/w4 (NaN where stable up to ``h_max``)."""
+                    settings: HillSettings = DEFAULT_SETTINGS, locate_jumps: bool = False) -> xr.Dataset:
+    """Critical h = dGM/GM against w_e/w4 (NaN where stable up to ``h_max``).
+
+    Parameters
+    ----------
+    frequency_ratios : array_like
+        w_e / w4 [-], sorted.
+    damping_ratio : float
+        zeta [-].
+    h_max : float
+        Largest h searched [-].
+    locate_jumps : bool
+        Also locate where the threshold jumps (the next tongue's tip appears below it, see Notes)
+        and refine the curve around its corners: adds ``curve_frequency_ratio`` and
+        ``curve_h_critical`` (the given ratios and the refined ones, sorted, on ``curve_point``)
+        and ``jump_frequency_ratio``, ``h_critical_before_jump``, ``h_critical_after_jump`` (on ``jump``).
+
+    Notes
+    -----
+    The threshold is the lowest boundary over all tongues. Where a tongue leans over the next one,
+    the lower tongue's boundary turns back at its tip (a vertical tangent in (w_e/w4, h)): past the
+    tip the threshold drops at once from the upper tongue's boundary to the tip. A curve through the
+    grid's points draws that drop as a slope and cuts the top of it; the jumps are located by
+    bisection in w_e/w4 to 1e-5 of the ratio range (docs/theory.md section 4).
+    """
     ratios = np.asarray(frequency_ratios, dtype=float)
     values = [critical_gm_ratio(r, damping_ratio, h_max, settings=settings) for r in ratios]
     h_c = np.array([np.nan if v is None else v for v in values])
     name = "frequency_ratio"
-    return xr.Dataset(
+    ds = xr.Dataset(
         {"h_critical": (name, h_c, {"long_name": "smallest dGM/GM that makes roll unstable", "units": "1"})},
         coords={name: coordinate(ratios, name, _AXIS_META["ship"][0][1], "1")},
-        attrs=provenance("mathieu_threshold_curve", {"damping_ratio": damping_ratio, "h_max": h_max}, settings),
+        attrs=provenance("mathieu_threshold_curve", {"damping_ratio": damping_ratio, "h_max": h_max,
+                                                     "locate_jumps": locate_jumps}, settings),
     )
+    if not locate_jumps:
+        return ds
+
+    def h_at(r):
+        value = critical_gm_ratio(r, damping_ratio, h_max, settings=settings)
+        return math.nan if value is None else value
+
+    curve, jumps = threshold_jumps(ratios, h_c, h_at)
+    ratio_unit = {"units": "1"}
+    ds["curve_frequency_ratio"] = ("curve_point", curve[:, 0], {"long_name": "w_e / w4 of the refined curve", **ratio_unit})
+    ds["curve_h_critical"] = ("curve_point", curve[:, 1], {"long_name": "smallest dGM/GM, refined curve", **ratio_unit})
+    ds["jump_frequency_ratio"] = ("jump", jumps[:, 0], {"long_name": "w_e / w4 where the threshold jumps", **ratio_unit})
+    ds["h_critical_before_jump"] = ("jump", jumps[:, 1], {"long_name": "threshold just below that w_e / w4", **ratio_unit})
+    ds["h_critical_after_jump"] = ("jump", jumps[:, 2], {"long_name": "threshold just above that w_e / w4", **ratio_unit})
+    return ds
+
+
+def threshold_jumps(ratios, h, h_at, resolution: float = 1e-5, bend: float = 0.1):
+    """Refine a threshold curve sampled at sorted ``ratios`` (values ``h``, NaN where none) around
+    its sampled extrema, where corners and jumps sit, and locate its jumps.
+
+    Each interval next to a sampled local extremum is halved while its midpoint lies off the chord
+    by more than ``bend`` of the interval's change (and more than 1e-4 of the curve's range); an
+    interval that still changes by as much as its parent did when it is ``resolution`` of the ratio
+    range wide holds a jump (a smooth or square-root branch halves or at least shrinks its change).
+
+    Parameters
+    ----------
+    ratios, h : numpy.ndarray
+        The samples.
+    h_at : callable
+        ``h_at(ratio)``, the threshold at one ratio (NaN where none).
+
+    Returns
+    -------
+    curve : numpy.ndarray, shape (n, 2)
+        (ratio, h) of the samples and of every refined point, sorted by ratio.
+    jumps : numpy.ndarray, shape (k, 3)
+        (ratio, h just below it, h just above it) of each jump.
+    """
+    finite = np.isfinite(h)
+    width = resolution * (float(ratios[-1] - ratios[0]) if ratios.size > 1 else 1.0)
+    tolerance = 1e-4 * (float(np.ptp(h[finite])) if finite.sum() > 1 else 1.0)
+    points, jumps = [], []
+
+    def refine(r0, h0, r1, h1, parent):
+        change = abs(h1 - h0)
+        if r1 - r0 <= width:
+            if change > 0.9 * parent and change > tolerance:
+                jumps.append((0.5 * (r0 + r1), h0, h1))
+            return
+        rm = 0.5 * (r0 + r1)
+        hm = h_at(rm)
+        points.append((rm, hm))
+        if not math.isfinite(hm) or abs(hm - 0.5 * (h0 + h1)) <= max(bend * change, tolerance):
+            return
+        refine(r0, h0, rm, hm, change)
+        refine(rm, hm, r1, h1, change)
+
+    inner = np.arange(1, ratios.size - 1)
+    extrema = inner[finite[inner - 1] & finite[inner] & finite[inner + 1]
+                    & ((h[inner] - h[inner - 1]) * (h[inner + 1] - h[inner]) <= 0)]
+    intervals = sorted({k for e in extrema for k in (e - 1, e)})
+    for k in intervals:
+        refine(ratios[k], h[k], ratios[k + 1], h[k + 1], math.inf)
+    curve = np.array(sorted([*zip(ratios.tolist(), h.tolist()), *points]), dtype=float).reshape(-1, 2)
+    return curve, np.array(sorted(jumps), dtype=float).reshape(-1, 3)
 
 
 __all__ = [
     "ChartAxes", "characteristic_value", "critical_gm_ratio", "instability_margin", "mathieu_point", "ship_form_margin",
-    "ship_transition_curves", "stability_chart", "threshold_curve", "transition_values", "unstable_bands",
+    "ship_transition_curves", "stability_chart", "threshold_curve", "threshold_jumps", "transition_values", "unstable_bands",
     "unstable_intervals",
 ]
 

@@ -486,7 +486,8 @@ def validate_tank(tank: UTank, tables: xr.Dataset, fit_amplitude: float = 5.0, f
     Returns
     -------
     xarray.Dataset
-        On (amplitude, frequency): measured and theoretical fluid moment and phase, errors; per
+        On (amplitude, frequency): measured and theoretical fluid moment and phase, errors, the
+        measured fluid moment's share of the measured total (``measured_fluid_share``); per
         amplitude: RMS errors and the ``role`` of its comparison; 0-d: the calibrated and the
         low-frequency roll-axis heights; attrs ``comparison`` (what is calibration and what is
         prediction), the measurements' source, the provenance.
@@ -586,6 +587,10 @@ def validate_tank(tank: UTank, tables: xr.Dataset, fit_amplitude: float = 5.0, f
     ds["rms_phase_error"] = ("amplitude", np.sqrt(np.nanmean(phase_error**2, axis=1)), {"long_name": "RMS phase error", "units": "deg"})
     ds["peak_ratio"] = ("amplitude", np.nanmax(out["measured_rao"], axis=1) / peak,
                         {"long_name": "measured / theory peak fluid moment", "units": "1"})
+    # the fluid moment is a difference of measured moments: where it is a small part of the total,
+    # a small error of the total or of the frozen fluid moves it, its phase above all
+    ds["measured_fluid_share"] = (dims, out["measured_rao"] / tables["total_rao"].values,
+                                  {"long_name": "measured fluid moment / measured total moment", "units": "1"})
     if free_damping:
         ds = _free_damping_fit(ds, tank, residual, fit_amplitude, z_d, peak, table, fine)
     return ds
