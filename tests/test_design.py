@@ -8,6 +8,7 @@ design section."""
 import itertools
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -399,7 +400,7 @@ def test_trade_off_figure(result):
     fig = figures.design_trade_off_figure(result)
     ax = fig.axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert any(t.startswith("no tank") for t in labels) and any(t.startswith("best:") for t in labels)
+    assert any(t.startswith("no tank") for t in labels) and any(t.startswith("best (ringed):") for t in labels)
     assert ax.get_ylim()[1] > float(result["no_tank_objective"])  # the no-tank level is on the figure
     figures.png_bytes(fig)
 
@@ -415,12 +416,22 @@ def test_report_renders_the_design_section(capsys, folder):
     page = Page(out.read_text(encoding="utf-8"))
     assert page.errors == [] and len(page.figures) == 8  # the report's seven and the trade-off
     section = page.sections["design"]
-    assert "not run" not in section and "Best design: w_t / w4 =" in section and "maps computed" in section
+    assert "not run" not in section and "Best design: ωt/ω4 =" in section and "maps computed" in section
     assert any("Tank design search" in (f["caption"] or "") for f in page.figures)
-    header = next(r for r in page.rows if r and r[0] == "design number (the order evaluated) [-]")
-    assert "tank fluid mass [t]" in header  # one unit per column, as its cells show it
-    masses = [float(r[header.index("tank fluid mass [t]")]) for r in page.rows if len(r) == len(header) and r[0] in ("0", "1")]
+    header = next(r for r in page.rows if r and r[0] == "design")
+    assert "fluid mass [t]" in header and "fluid mass [% of displacement]" in header  # one unit per column
+    masses = [float(r[header.index("fluid mass [t]")]) for r in page.rows if len(r) == len(header) and r[0] in ("0", "1")]
     assert masses == pytest.approx([5.1, 5.1], rel=1e-3)  # 3 % of 170 t
+    # headers in words, each with its unit unless it holds words; no missing value shown as "none"
+    words = {"design", "found in", "outcome", "Froude number", "quantity", "value", "unit"}
+    headers = [cell for r in page.rows if r and (r[0] in ("design", "Froude number") or "[" in r[0]) for cell in r]
+    assert headers and all(h in words or re.search(r"\[[^\]]+\]$", h) for h in headers), headers
+    assert not any("_" in h for h in headers) and "none" not in section and "Not tabulated" not in section
+    outcomes = [r[header.index("outcome")] for r in page.rows if len(r) == len(header) and r[0].isdigit()]
+    assert set(outcomes) <= {"evaluated", "the tank does not fit the ship", "over the deadweight limit"}
+    # the search's maps are not section 4's (its grid 1.8-2.8 x 0.2-1 m, the report's 2-2.6 x 0.3-0.9 m): said
+    note = " ".join(section.split())
+    assert "1.8–2.8 (6 points) × A_w 0.2–1 m (4 points)" in note and "2–2.6 (3 points) × 0.3–0.9 m (2 points)" in note
     summary = json.loads(text)
     assert summary["design_search"] == "given" and "design_best_objective" in summary
     one_line_error(*run(capsys, "report", "--preset", "trawler", "--design", folder / "missing.toml", "--out",

@@ -5,6 +5,7 @@ Floquet theory (Conceição & Neves eqs. 8a-8b with zeta = 0; DLMF 28.2)."""
 
 import json
 import math
+import re
 import warnings
 from dataclasses import replace
 
@@ -29,6 +30,7 @@ from shiproll.studies.hull import gm_along_wave, gz_curve
 from shiproll.studies.mathieu import (
     ChartAxes,
     characteristic_value,
+    ship_form_margin,
     ship_transition_curves,
     stability_chart,
     threshold_curve,
@@ -594,3 +596,214 @@ def test_coupled_figures_say_what_they_show():
     assert area in bounds and "no unstable cell on this grid" in bounds and "physical (Lloyd)" in bounds
     assert "Fig. 8 in kind" in bounds
     assert "damped Mathieu threshold" in qs and "h stays below the threshold" in qs
+
+
+# ------------------------------------------------------------------------------- as a reviewer reads them (issue 16)
+RAW_SYMBOL = re.compile(r"(?<![\\\w])(omega_4|omega_e|omega_t|w4|w_e|w_t|eta_t)(?!\w)")
+
+
+def test_maps_to_compare_share_one_colour_scale():
+    _, time_map, *_ = coupled_datasets()
+    calm = time_map.copy(deep=True)
+    calm["roll_amplitude"].values[:] = np.where(np.isfinite(calm["roll_amplitude"].values), 7e-4, np.nan)  # 0.04 deg
+    shared = figures.map_value_range([time_map, calm])
+    norms = []
+    for ds in (time_map, calm):
+        fig = figures.stability_map_figure(ds, shared)
+        mesh = next(c for c in fig.axes[0].collections if hasattr(c, "norm") and c.get_array() is not None)
+        norms.append((mesh.norm.vmin, mesh.norm.vmax))
+        plt.close(fig)
+    assert norms[0] == norms[1] == (0.0, pytest.approx(math.degrees(0.3)))  # 0 to the largest roll of both
+
+
+def test_a_map_without_an_unstable_cell_says_so():
+    _, time_map, *_ = coupled_datasets()
+    stable = time_map.copy(deep=True)
+    stable["state"].values[:] = 0
+    for ds, said in ((stable, True), (time_map, False)):
+        fig = figures.stability_map_figure(ds)
+        assert ("no unstable cell" in all_text(fig)) == said
+        plt.close(fig)
+
+
+def shoelace(loop):
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]))
+
+
+def test_the_boundary_runs_along_cell_edges_and_closes_at_the_grid_edge():
+    _, time_map, *_ = coupled_datasets()
+    x, y = time_map["frequency_ratio"].values, time_map["wave_amplitude"].values
+    state = time_map["state"].values
+    # the cells around the points: half a spacing each side (uniform grids), independent of the figure's code
+    dx, dy = x[1] - x[0], y[1] - y[0]
+    xe, ye = np.r_[x - dx / 2, x[-1] + dx / 2], np.r_[y - dy / 2, y[-1] + dy / 2]
+    fig = figures.stability_map_figure(time_map)
+    loops = [np.c_[line.get_xdata(), line.get_ydata()] for line in fig.axes[0].lines if line.get_gid() == "stability boundary"]
+    plt.close(fig)
+    assert loops
+    for loop in loops:
+        assert np.allclose(loop[0], loop[-1])  # closed
+        assert all(np.isclose(xe, vx).any() for vx in loop[:, 0]) and all(np.isclose(ye, vy).any() for vy in loop[:, 1])
+        assert np.all((np.diff(loop[:, 0]) == 0) | (np.diff(loop[:, 1]) == 0))  # along edges: no diagonal
+    # the loops enclose exactly the cells with state >= 1 (unstable, capsized, failed): their areas add up
+    assert sum(shoelace(loop) for loop in loops) == pytest.approx(np.sum(state >= 1) * dx * dy)
+    # the unstable block reaches the top row: its outline runs along the grid's top edge
+    assert any(np.isclose(loop[:, 1], ye[-1]).sum() >= 2 for loop in loops)
+
+
+def test_cell_outlines_of_a_hole_and_of_cells_touching_at_a_corner():
+    x, y = np.arange(4.0), np.arange(3.0)
+    ring = np.ones((3, 4), bool)
+    ring[1, 1] = False  # a stable cell inside: its own loop, clockwise (negative area)
+    areas = sorted(shoelace(loop) for loop in figures.cell_outlines(x, y, ring))
+    assert areas == pytest.approx([-1.0, 12.0])
+    corner = np.zeros((3, 4), bool)
+    corner[0, 0] = corner[1, 1] = True
+    assert sum(shoelace(loop) for loop in figures.cell_outlines(x, y, corner)) == pytest.approx(2.0)
+
+
+def test_titles_and_legends_show_symbols_not_their_spelling():
+    runs, time_map, floquet, boundaries, _ = coupled_datasets()
+    named = time_map.copy()
+    named.attrs["inputs"] = json.dumps({**json.loads(time_map.attrs["inputs"]), "tank": "3 % U-tank tuned to omega_4"})
+    figs = [figures.stability_map_figure(named), figures.stability_boundaries_figure(boundaries),
+            figures.coupled_time_series_figure(runs, ["without tank", "with its tank (tuned to w4, eta_t 0.2)"]),
+            figures.design_trade_off_figure(design_result())]
+    texts = [all_text(fig) for fig in figs]
+    for fig in figs:
+        plt.close(fig)
+    assert r"$\omega_{4}$" in texts[0] and r"$\eta_t$" in texts[2]
+    for text in texts:
+        assert not RAW_SYMBOL.search(text), RAW_SYMBOL.search(text)
+
+
+def test_time_series_has_one_legend_for_both_runs_and_draws_the_record_as_its_envelope():
+    runs, *_ = coupled_datasets()
+    fig = figures.coupled_time_series_figure(runs, ["without tank", "with tank"])
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert len(legend) == 2 and legend[0].startswith("without tank:") and legend[1].startswith("with tank:")
+    heave = fig.axes[0]  # the whole record of heave: both runs, each as an envelope of far fewer points
+    assert {line.get_color() for line in heave.lines} == {"k", "tab:blue"}
+    samples = runs[0].sizes["time"]
+    assert all(line.get_xdata().size < samples / 10 for line in heave.lines)
+    # the envelope of heave 0.6 cos 2t is +-0.6 over the whole record
+    assert max(np.max(line.get_ydata()) for line in heave.lines) == pytest.approx(0.6, abs=1e-3)
+    plt.close(fig)
+    bare = [runs[0], runs[0].copy()]
+    fig = figures.coupled_time_series_figure(bare, ["third-order restoring", "exact restoring"])
+    assert "tank fluid angle [deg]" not in all_text(fig) and len(fig.axes) == 6  # no empty tank panel
+    plt.close(fig)
+
+
+def test_response_curve_names_the_ship_and_shows_the_sweep_down(response):
+    fig = figures.response_curve_figure(response)
+    ax = fig.axes[0]
+    name = json.loads(response.attrs["inputs"])["model_at_first_frequency"]["ship"]["name"]
+    assert ax.get_title().startswith(f"{name}:")
+    down = [line for line in ax.lines if line.get_marker() == "s"]
+    up = [line for line in ax.lines if line.get_marker() == "o"]
+    # drawn after the sweep up, in another colour, filled: visible over it where the two coincide
+    assert down and up and ax.lines.index(down[0]) > ax.lines.index(up[0])
+    assert down[0].get_color() != up[0].get_color() and down[0].get_markerfacecolor() != "none"
+    assert "agree at every frequency" in all_text(fig)
+    plt.close(fig)
+
+
+def test_validation_figure_states_the_peak_gap_and_fades_unreliable_phases(validation):
+    # the fluid moment's share of the measured total, from the tables directly
+    tables = omae2011_tables()
+    share = validation["measured_fluid_rao"].values / tables["total_rao"].values
+    assert validation["measured_fluid_share"].values == pytest.approx(share)
+    fig = figures.tank_validation_figure(validation)
+    text = all_text(fig)
+    for amp, ratio in zip(validation["amplitude"].values, validation["peak_ratio"].values):
+        assert f"{100 * (1 / ratio - 1):.0f} % ({amp:g} deg)" in text
+    assert "decay" in text and "do not test the theory" in text
+    faded = [line for line in fig.axes[1].lines if line.get_alpha() is not None and line.get_alpha() < 1]
+    frequencies = np.concatenate([line.get_xdata() for line in faded])
+    assert set(frequencies) == set(validation["frequency"].values[(share < 0.05).any(axis=0)])
+    assert set(frequencies) and min(frequencies) > 2.5  # the high-frequency points only
+    plt.close(fig)
+
+
+def test_tuning_best_on_the_grid_edge_is_a_bound_and_the_legend_leaves_the_data(tank_ship):
+    ds = tuning_study(*tank_ship, np.linspace(0.9, 1.2, 3), np.linspace(0.01, 0.03, 3), np.linspace(0.3, 2.0, 60))
+    i, j = np.unravel_index(np.nanargmax(ds["peak_roll_reduction"].values), ds["peak_roll_reduction"].shape)
+    on_edge = j in (0, 2) or i in (0, 2)
+    fig = figures.tank_tuning_figure(ds)
+    assert fig.axes[0].get_legend() is None and fig.legends  # below the axes, not over the map
+    assert ("a bound" in all_text(fig)) == on_edge and on_edge  # more fluid reduces more: the largest mass wins
+    plt.close(fig)
+
+
+def test_trade_off_says_how_many_designs_it_shows():
+    ds = design_result()
+    fig = figures.design_trade_off_figure(ds)
+    ax = fig.axes[0]
+    points = next(line for line in ax.lines if line.get_marker() == "o")
+    label = points.get_label()
+    shown = int(re.search(r"(\d+) shown", label).group(1))
+    assert shown == points.get_xdata().size == 4 and "1 not shown" in label and "deadweight" in label
+    star = next(line for line in ax.lines if line.get_marker() == "*")
+    assert star.get_markerfacecolor() == "none" and star.get_zorder() < points.get_zorder()  # the best's point shows
+    plt.close(fig)
+
+
+def test_sgisc_figure_keeps_its_curves_inside_and_names_the_critical_kgs():
+    sweep = level1_sweep()
+    steep = sweep.copy(deep=True)
+    steep["ratio"].values[..., -1] = 1.7  # a curve that the old y-limit of 1 cut off
+    fig = figures.sgisc_level1_against_kg_figure(steep, 2.7178)
+    ax = fig.axes[0]
+    top = ax.get_ylim()[1]
+    assert all(np.nanmax(line.get_ydata()) <= top for line in ax.lines if len(line.get_ydata()) > 2)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    for route in ("simplified", "alternative"):
+        critical = sweep.attrs[f"critical_kg_{route}"]
+        if math.isfinite(critical):
+            assert f"{route} route: vulnerable above KG = {critical:.3f} m" in labels
+    plt.close(fig)
+
+
+def test_roll_histories_say_only_what_is_news(parametric_roll):
+    fig = figures.roll_histories_figure([parametric_roll], ["Fig. 5a"], "t")
+    assert parametric_roll.attrs["status"] == "completed"
+    assert fig.axes[0].get_title() == "Fig. 5a"
+    plt.close(fig)
+
+
+def test_gz_calm_crest_trough_states_the_loading(gz_calm, gz_wave):
+    fig = figures.gz_calm_crest_trough_figure([gz_calm, gz_wave], ["calm water", "crest"], "GZ")
+    title = fig.axes[0].get_title()
+    mass = 1025.0 * 20.0 * 6.0 * 2.0 / 1000  # the box barge at 2 m draft in sea water [t]
+    assert f"displacement {mass:.4g} t" in title and "draft 2.000 m" in title and "KG 2.000 m" in title
+    plt.close(fig)
+
+
+def test_decay_figure_names_the_recorded_angle_not_the_tanks_tau(decay):
+    t, angle, ds = decay
+    fig = figures.decay_analysis_figure(t, angle, ds, "deg")
+    labels = [fig.axes[1].get_xlabel(), fig.axes[1].get_ylabel()]
+    assert not any("tau" in label for label in labels) and "x_m" in labels[0]
+    plt.close(fig)
+
+
+def test_threshold_jump_is_located_and_drawn_as_a_jump():
+    zeta = 0.0482
+    ds = threshold_curve(np.linspace(1.0, 1.6, 13), zeta, locate_jumps=True)
+    assert ds.sizes["jump"] == 1
+    at, before, after = (float(ds[k][0]) for k in ("jump_frequency_ratio", "h_critical_before_jump", "h_critical_after_jump"))
+    assert 1.25 < at < 1.27 and before - after > 1.0
+    # independently, on the margin along h: just below the jump no unstable h below the upper value,
+    # just above it an unstable h just above the lower one (the tip of tongue 1)
+    hs = np.linspace(0.0, before - 0.01, 2001)
+    assert (ship_form_margin(at - 1e-4, hs, zeta) < 0).all()
+    assert ship_form_margin(at + 1e-4, after + 0.01, zeta) > 0
+    fig = figures.threshold_curve_figure(ds)
+    curve = [line for line in fig.axes[0].lines if line.get_color() == "k" and line.get_linestyle() == "-"]
+    assert len(curve) == 2  # broken at the jump, each piece ending on its side of it
+    assert curve[0].get_xdata()[-1] == pytest.approx(at) and curve[0].get_ydata()[-1] == pytest.approx(before)
+    assert curve[1].get_xdata()[0] == pytest.approx(at) and curve[1].get_ydata()[0] == pytest.approx(after)
+    assert fig.axes[0].get_ylim()[1] > before  # the jump's top on the axes
+    plt.close(fig)

@@ -157,7 +157,7 @@ def test_numbers_carry_their_units(page, study):
     value, unit = page.value("capsize angle of the runs (the angle of vanishing stability)")
     assert unit == "deg" and float(value) == pytest.approx(math.degrees(float(study.ship["capsize_angle"])), rel=1e-3)
     assert page.value("roll damping ratio (of critical)") == ("0.05", "-")
-    assert page.value("roll natural frequency w4 (calm water, tank fluid frozen)")[1] == "rad/s"
+    assert page.value("roll natural frequency ω4 (calm water, tank fluid frozen)")[1] == "rad/s"
     # the model file's notes, where the assumptions are stated, are in the page
     assert "ASSUMPTION" in page.sections["ship"] and "pitch radius of gyration 5.25 m" in page.sections["ship"]
 
@@ -198,8 +198,9 @@ def test_the_mathieu_point_is_the_hull_on_that_wave(study):
 
 def test_maps_and_roll_reduction_in_the_page(page, study):
     bare, tank = (study.maps[k].attrs["unstable_area"] for k in ("without_tank", "with_tank"))
-    assert page.value("unstable area, without tank") == (f"{bare:.4g}" if bare != int(bare) else str(int(bare)), "m")
-    assert page.value("unstable area, with tank")[1] == "m"
+    area = "ωe/ω4 × m"  # cells in (w_e / w4, A_w [m])
+    assert page.value("unstable area, without tank") == (f"{bare:.4g}" if bare != int(bare) else str(int(bare)), area)
+    assert page.value("unstable area, with tank")[1] == area
     value, unit = page.value("peak roll RAO in beam seas, reduction by the tank")
     assert unit == "%" and float(value) == pytest.approx(study.rao.attrs["peak_roll_reduction"], rel=1e-3)
     # the reduction at w4 is the RAO curve's there (a 400-point curve: within its interpolation error)
@@ -277,3 +278,55 @@ def test_cli_bad_input(capsys, tmp_path):
                          "gm = 0.4\ngm_variation_per_amplitude = 0.2\n")
     one_line_error(*run(capsys, "report", roll_only, "--out", tmp_path / "r.html"), "kind", "needs a hull", "roll-mathieu")
     assert not (tmp_path / "r.html").exists()
+
+
+# ------------------------------------------------------------------------------- as a reviewer reads it (issue 16)
+def page_text(html_text):
+    """The page's text without the file notes (quoted as written in the files) and without the images."""
+    text = re.sub(r"<pre class=\"notes\">.*?</pre>", "", html_text, flags=re.S)
+    text = re.sub(r"<[^>]+>", " ", re.sub(r"data:image/png;base64,[^\"]+", "", text))
+    return text
+
+
+def test_header_names_the_model_file_not_where_it_is_installed(study, model):
+    text = render_report(study)
+    header = re.search(r"<header>(.*?)</header>", text, flags=re.S).group(1)
+    assert str(model.path.parent) not in text and "site-packages" not in text
+    assert "trawler_model.toml" in header and "bundled with shiproll" in header
+
+
+def test_contents_say_which_sections_have_nothing(study, model):
+    contents = Page(render_report(study))
+    items = [r for r in re.findall(r"<li>(.*?)</li>", render_report(study))]
+    assert any("Tank design search</a> (not run)" in i for i in items)
+    given = render_report(study, {"best": {"unstable_area": 0.0}, "units": {"unstable_area": "m"}})
+    assert "(not run)" not in re.search(r"<nav>.*?</nav>", given, flags=re.S).group(0)
+    assert contents.errors == []
+
+
+def test_one_notation_and_no_dash_units_in_prose(study):
+    text = page_text(render_report(study))
+    for raw in ("w_e", "w4", "omega_4", "omega_e", "eta_t", "(-)"):
+        assert not re.search(rf"(?<![\w]){re.escape(raw)}(?![\w])", text), raw
+    assert "ω<sub>e</sub>/ω<sub>4</sub>" in render_report(study)
+
+
+def test_points_outside_the_fit_box_come_with_a_caution(study):
+    from dataclasses import replace
+
+    flagged = {name: ds.copy() for name, ds in study.maps.items()}
+    for ds in flagged.values():
+        ds.attrs["outside_fit_box_fraction"] = 0.4
+    page = Page(render_report(replace(study, maps=flagged)))
+    assert "Caution: the restoring polynomial is extrapolated" in page.sections["maps"]
+    assert "40 % of the points without tank" in page.sections["maps"]
+    for ds in flagged.values():
+        ds.attrs["outside_fit_box_fraction"] = 0.0
+    assert "Caution" not in Page(render_report(replace(study, maps=flagged))).sections["maps"]
+
+
+def test_the_tanks_gm_loss_is_said_with_its_share_of_gm(study, page):
+    loss, gm = float(study.tank["free_surface_gm_loss"]), float(study.ship["gm"])
+    text = " ".join(page.sections["tank"].split())
+    assert f"take {loss:.4g} m off GM" in text and f"{100 * loss / gm:.4g} % of the loading's GM" in text
+    assert f"static GM is {gm - loss:.4g} m" in text

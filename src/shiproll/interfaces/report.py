@@ -17,6 +17,7 @@ import base64
 import html
 import json
 import math
+from importlib.resources import files
 from pathlib import Path
 
 import numpy as np
@@ -25,8 +26,10 @@ import xarray as xr
 from shiproll import __version__
 from shiproll.errors import ShiprollInputError
 from shiproll.interfaces import figures
+from shiproll.interfaces.notation import html_symbols
 from shiproll.interfaces.summary import PROVENANCE
 from shiproll.interfaces.text import format_value
+from shiproll.studies.coupled import FIT_BOX
 
 SECTIONS = (
     ("ship", "Ship and hull data"),
@@ -37,7 +40,10 @@ SECTIONS = (
     ("design", "Tank design search"),
 )
 DIMENSIONLESS = "-"
+AREA = "w_e / w4 × m"  # an unstable area counts cells in (w_e / w4, A_w [m])
+MISSING = "—"  # a table cell without a number (NaN)
 TABLE_ROWS = 100  # longest 1-d table of a design-search result shown in full
+BUNDLED = Path(str(files("shiproll") / "data"))  # the folder of the bundled presets
 
 STYLE = """
 body { font-family: Helvetica, Arial, sans-serif; max-width: 62rem; margin: 2rem auto; padding: 0 1rem;
@@ -55,12 +61,24 @@ figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: 0.88rem; color: #333; margin-top: 0.3rem; }
 pre.notes { background: #f7f7f7; border: 1px solid #ddd; padding: 0.6rem; font-size: 0.8rem; white-space: pre-wrap; }
 p.meta, p.note { font-size: 0.88rem; color: #555; }
+p.caution { font-size: 0.92rem; background: #fff4e5; border-left: 4px solid #e08a00; padding: 0.4rem 0.6rem; }
 nav ol { columns: 2; }
 """
 
 
-def _e(text) -> str:
+def _raw(text) -> str:
+    """``text`` escaped as it is (file notes as written in the file, attribute values)."""
     return html.escape(str(text), quote=True)
+
+
+def _e(text) -> str:
+    """``text`` escaped, with the symbols spelled in plain text shown as symbols (``w4`` as ω₄)."""
+    return html_symbols(_raw(text))
+
+
+def _p(markup: str) -> str:
+    """A paragraph of the page's own HTML (no figure, no file notes) with its symbols shown."""
+    return html_symbols(markup)
 
 
 def _shown_unit(unit: str) -> str:
@@ -73,6 +91,8 @@ def _display(value, unit: str) -> tuple[str, str]:
     a dimensionless number, booleans as yes/no without a unit."""
     if isinstance(value, (bool, np.bool_)):
         return ("yes" if value else "no"), ""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return MISSING, ""  # no number: no unit either (never "none %")
     unit = unit or ""
     if unit == "rad" and isinstance(value, (int, float)) and math.isfinite(value):
         return format_value(math.degrees(value)), "deg"
@@ -82,11 +102,9 @@ def _display(value, unit: str) -> tuple[str, str]:
 
 
 def _quantity(value, unit: str) -> str:
-    """A number and its unit as prose: '0.37 m', '44 deg', '0.0826 (-)'."""
+    """A number and its unit as prose: '0.37 m', '44 deg', '0.0826' (a dimensionless number bare)."""
     text, shown = _display(value, unit)
-    if not shown:
-        return text
-    return f"{text} ({DIMENSIONLESS})" if shown == DIMENSIONLESS else f"{text} {shown}"
+    return text if shown in ("", DIMENSIONLESS) else f"{text} {shown}"
 
 
 def _number(ds: xr.Dataset, name: str) -> str:
@@ -124,13 +142,21 @@ class _Figures:
     def __call__(self, fig, caption: str, alt: str) -> str:
         self.count += 1
         uri = "data:image/png;base64," + base64.b64encode(figures.png_bytes(fig)).decode("ascii")
-        return (f"<figure id=\"figure-{self.count}\"><img src=\"{uri}\" alt=\"{_e(alt)}\">"
+        return (f"<figure id=\"figure-{self.count}\"><img src=\"{uri}\" alt=\"{_raw(alt)}\">"
                 f"<figcaption>Figure {self.count}. {_e(caption)}</figcaption></figure>")
 
 
 def _section(key: str, number: int, body: str) -> str:
     title = dict(SECTIONS)[key]
     return f"<section id=\"{key}\"><h2>{number}. {_e(title)}</h2>{body}</section>"
+
+
+def _file_text(path) -> str:
+    """A model or hull file as the page names it: its name, and whether it is bundled with shiproll
+    (never the install path)."""
+    path = Path(path)
+    bundled = path.parent.resolve() == BUNDLED.resolve()
+    return f"<code>{_raw(path.name)}</code>" + (" (bundled with shiproll)" if bundled else "")
 
 
 def _sea(ship: xr.Dataset) -> str:
@@ -148,16 +174,16 @@ def _ship_section(study) -> str:
                                                          "encounter_frequency", "wave_frequency", "wave_length",
                                                          "wave_amplitude")),
     )
-    parts = [f"<p>{_e(ship.attrs['name'])}: model kind <code>{_e(ship.attrs['kind'])}</code>, "
-             f"{_e(ship.attrs['restoring'])} restoring; model file <code>{_e(Path(ship.attrs['model_file']).name)}</code>, "
-             f"hull <code>{_e(Path(ship.attrs['hull_file']).name)}</code>.</p>"]
+    parts = [f"<p>{_e(ship.attrs['name'])}: model kind <code>{_raw(ship.attrs['kind'])}</code>, "
+             f"{_e(ship.attrs['restoring'])} restoring; model file {_file_text(ship.attrs['model_file'])}, "
+             f"hull {_file_text(ship.attrs['hull_file'])}.</p>"]
     for title, names in groups:
         parts.append(f"<h3>{_e(title)}</h3>" + _variables_table(ship, names))
     parts.append("<h3>Where the numbers come from, and what is an assumption</h3>"
                  "<p class=\"note\">The model file's and the hull file's own notes, as written in them:</p>")
     for key, label in (("model_file_notes", "model file"), ("hull_file_notes", "hull file")):
         notes = ship.attrs.get(key) or "(no notes in the file)"
-        parts.append(f"<p class=\"note\">{_e(label)}:</p><pre class=\"notes\">{_e(notes)}</pre>")
+        parts.append(f"<p class=\"note\">{_e(label)}:</p><pre class=\"notes\">{_raw(notes)}</pre>")
     return "".join(parts)
 
 
@@ -203,15 +229,15 @@ def _mathieu_section(study, figure) -> str:
              "frequency_ratio", "sigma2", "epsilon", "largest_multiplier", "h_critical", "unstable")
     verdict = "unstable: parametric roll grows" if bool(point["unstable"]) else "stable: the upright ship stays upright"
     zeta = float(json.loads(chart.attrs["inputs"])["damping_ratio"])
-    parts = [f"<p>The roll of the loading on the operating point's wave as a damped Mathieu equation (Conceição &amp; "
-             f"Neves eq. 7), GM varying with the wave as the hull gives it: h = dGM / GM = {_number(point, 'gm_ratio')} at "
-             f"w_e / w4 = {_number(point, 'frequency_ratio')} (w4 with the mean GM on the wave); Floquet verdict: "
-             f"{_e(verdict)}.</p>", _variables_table(point, names),
-             f"<p class=\"note\">dGM: {_e(point.attrs.get('delta_gm_source', ''))}. The chart takes this quasi-static GM "
-             "variation of the upright hull; the maps of section 4 take the coupled heave-pitch response on the wave, "
-             "and the two can differ.</p>",
+    parts = [_p(f"<p>The roll of the loading on the operating point's wave as a damped Mathieu equation (Conceição &amp; "
+                f"Neves eq. 7), GM varying with the wave as the hull gives it: h = dGM / GM = {_number(point, 'gm_ratio')} "
+                f"at w_e / w4 = {_number(point, 'frequency_ratio')} (w4 with the mean GM on the wave); Floquet verdict: "
+                f"{_e(verdict)}.</p>"), _variables_table(point, names),
+             _p(f"<p class=\"note\">dGM: {_e(point.attrs.get('delta_gm_source', ''))}. The chart takes this quasi-static "
+                "GM variation of the upright hull; the maps of section 4 take the coupled heave-pitch response on the "
+                "wave, and the two can differ.</p>"),
              figure(figures.mathieu_chart_figure(chart, point),
-                    f"Ince-Strutt chart in ship terms, w_e / w4 ({DIMENSIONLESS}) against h = dGM / GM ({DIMENSIONLESS}), at the "
+                    f"Ince-Strutt chart in ship terms, w_e / w4 against h = dGM / GM (both dimensionless), at the "
                     f"loading's damping ratio on the wave {_quantity(zeta, '1')}: shaded where roll is unstable (Floquet "
                     f"verdict on a {chart.sizes['frequency_ratio']} x {chart.sizes['gm_ratio']} grid), the undamped "
                     f"transition curves in black, the operating point (w_e / w4 = {_number(point, 'frequency_ratio')}, "
@@ -222,7 +248,7 @@ def _mathieu_section(study, figure) -> str:
 
 def _grid_text(ds: xr.Dataset) -> str:
     r, a = ds["frequency_ratio"].values, ds["wave_amplitude"].values
-    return (f"w_e / w4 from {r.min():.3g} to {r.max():.3g} ({DIMENSIONLESS}, {r.size} points) and A_w from "
+    return (f"w_e / w4 from {r.min():.3g} to {r.max():.3g} ({r.size} points) and A_w from "
             f"{a.min():.3g} m to {a.max():.3g} m ({a.size} points)")
 
 
@@ -235,15 +261,48 @@ def _method_text(ds: xr.Dataset) -> str:
             f"{settings.get('periods', '?')} encounter periods, the steady roll over the last {settings.get('record_periods', '?')}")
 
 
+def _area_rows(ds: xr.Dataset, label: str) -> list:
+    return [(f"unstable area, {label}", _display(ds.attrs["unstable_area"], "m")[0], AREA)]
+
+
+def _fit_box_caution(maps: dict) -> str:
+    """A warning when map points left the restoring's fit box: the polynomial is extrapolated there."""
+    outside = {name: ds for name, ds in maps.items() if ds.attrs.get("outside_fit_box_fraction", 0.0) > 0}
+    if not outside:
+        return ""
+    shares = " and ".join(f"{_quantity(100 * ds.attrs['outside_fit_box_fraction'], '%')} of the points "
+                          f"{name.replace('_', ' ')}" for name, ds in outside.items())
+    where = []
+    for name, ds in outside.items():
+        if "outside_fit_box" not in ds:
+            continue
+        flags = ds["outside_fit_box"].values == 1
+        amplitudes = ds["wave_amplitude"].values
+        unstable = ds["state"].values >= 1
+        text = f"{name.replace('_', ' ')}: from A_w = {_quantity(float(amplitudes[flags.any(axis=1)].min()), 'm')} up"
+        if unstable.any():
+            text += f", {int((flags & unstable).sum())} of the {int(unstable.sum())} unstable cells among them"
+        where.append(text)
+    heave, roll, pitch, wave = FIT_BOX
+    return (f"<p class=\"caution\"><strong>Caution: the restoring polynomial is extrapolated on part of the map.</strong> In {_e(shares)} "
+            f"the steady heave, roll or pitch leaves the box over which the third-order restoring was fitted (heave "
+            f"±{heave:g} m, roll ±{math.degrees(roll):.0f} deg, pitch ±{math.degrees(pitch):.1f} deg, A_w up to {wave:g} m)"
+            + (f" ({_e('; '.join(where))})" if where else "")
+            + ". There the polynomial is used outside its fit, and the map is indicative rather than quantitative: the "
+              "onset at moderate amplitudes is what it shows best. The exact hydrostatic restoring "
+              "(<code>shiproll map --restoring exact</code>) is the check; on the default ship it gives a wider band and "
+              "different amplitudes above A_w = 0.5 m (docs/theory.md section 11.6).</p>")
+
+
 def _maps_section(study, figure) -> str:
     maps, ship = study.maps, study.ship
     rows = []
     for name, ds in maps.items():
         label = name.replace("_", " ")
-        rows += [(f"unstable area, {label}", *_display(ds.attrs["unstable_area"], "m")),
+        rows += [*_area_rows(ds, label),
                  (f"points unstable, {label}", *_display(100 * ds.attrs["unstable_fraction"], "%")),
                  (f"points capsized, {label}", *_display(100 * ds.attrs["capsized_fraction"], "%"))]
-        for key, text in (("outside_fit_box_fraction", "points outside the restoring's fit box"),
+        for key, text in (("outside_fit_box_fraction", "points outside the restoring's fit box (see the caution below)"),
                           ("tank_beyond_model_fraction", "points past the U-tube model's validity")):
             if key in ds.attrs:
                 rows.append((f"{text}, {label}", *_display(100 * ds.attrs[key], "%")))
@@ -252,21 +311,42 @@ def _maps_section(study, figure) -> str:
         reduction = 100.0 * (1.0 - tank / bare) if bare > 0 else math.nan
         rows.append(("unstable area removed by the tank", *_display(reduction, "%")))
     first = next(iter(maps.values()))
-    parts = [f"<p>Limits of stability over {_grid_text(first)}, at Fn {_number(ship, 'froude_number')} in "
-             f"{_sea(ship)}; {_e(_method_text(first))}. The unstable area is the unstable or capsized cells times the "
-             "cell area in (w_e / w4, A_w), in m.</p>", _table(rows)]
+    r, a = first["frequency_ratio"].values, first["wave_amplitude"].values
+    cell = (r[1] - r[0] if r.size > 1 else math.nan) * (a[1] - a[0] if a.size > 1 else math.nan)
+    parts = [_p(f"<p>Limits of stability over {_e(_grid_text(first))}, at Fn {_number(ship, 'froude_number')} in "
+                f"{_sea(ship)}; {_e(_method_text(first))}. The unstable area is the number of unstable or capsized cells "
+                f"times the cell area in (w_e / w4, A_w), here {format_value(float(cell))} (w_e / w4 × m) a cell: a "
+                "dimensionless frequency ratio times a wave amplitude in metres.</p>"), _table(rows), _fit_box_caution(maps)]
     if "with_tank" not in maps:
         parts.append("<p>The model has no tank: the map without it only.</p>")
+    shared = figures.map_value_range(maps.values())  # one colour scale for the maps compared
     for name, ds in maps.items():
         label = name.replace("_", " ")
-        shown = "largest Floquet multiplier modulus (-)" if "largest_multiplier" in ds else "steady roll amplitude [deg]"
+        shown = "largest Floquet multiplier modulus" if "largest_multiplier" in ds else "steady roll amplitude [deg]"
         parts.append(figure(
-            figures.stability_map_figure(ds),
-            f"Limits of stability {label}: {shown} in colour over w_e / w4 ({DIMENSIONLESS}) and the wave amplitude A_w [m], "
-            f"the stability boundary in black (unstable inside); unstable area {_quantity(ds.attrs['unstable_area'], 'm')}, "
+            figures.stability_map_figure(ds, shared),
+            f"Limits of stability {label}: {shown} in colour (one scale for the maps of this section) over w_e / w4 and "
+            f"the wave amplitude A_w [m], the unstable cells outlined in black; unstable area "
+            f"{format_value(float(ds.attrs['unstable_area']))} (w_e / w4 × m), "
             f"{int(round(ds.attrs['unstable_fraction'] * ds.attrs['n_points']))} of {ds.attrs['n_points']} points unstable.",
             f"Limits-of-stability map {label}"))
     return "".join(parts)
+
+
+def _gm_loss_text(info: xr.Dataset, ship: xr.Dataset) -> str:
+    """What the tank's free-surface GM loss means for the loading."""
+    if "free_surface_gm_loss" not in info:
+        return ""
+    loss, gm = float(info["free_surface_gm_loss"]), float(ship["gm"])
+    share = 100.0 * loss / gm if gm > 0 else math.nan
+    return (f"<p class=\"caution\"><strong>The tank's free surfaces take {_quantity(loss, 'm')} off GM</strong>, "
+            f"{_quantity(share, '%')} of the loading's GM of {_quantity(gm, 'm')}: with the fluid free the ship's static "
+            f"GM is {_quantity(gm - loss, 'm')}. That is the price of the roll reduction below. "
+            "Sections 2 and 3 (GZ, GM on the wave, the Mathieu chart) are of the loading with the tank's fluid counted "
+            "as solid weight; the maps with the tank, the roll RAO and the tank's response take the loss through the "
+            "tank's coupling, which is how the tank acts in motion (docs/theory.md section 6). The intact stability "
+            "criteria that apply to the ship are written for the GM corrected for free surfaces, and should be "
+            "checked with this loss.</p>")
 
 
 def _tank_section(study, figure) -> str:
@@ -281,14 +361,13 @@ def _tank_section(study, figure) -> str:
     rows = [("peak roll RAO in beam seas, reduction by the tank", *_display(rao.attrs["peak_roll_reduction"], "%")),
             ("roll RAO at w4, reduction by the tank", *_display(rao.attrs["roll_reduction_at_w4"], "%"))]
     if "with_tank" in maps and "without_tank" in maps:
-        rows += [(f"unstable area of the map {name.replace('_', ' ')}", *_display(maps[name].attrs["unstable_area"], "m"))
-                 for name in ("without_tank", "with_tank")]
+        rows += _area_rows(maps["without_tank"], "the map without tank") + _area_rows(maps["with_tank"], "the map with tank")
     tuning = "tuning convention: " + design.get("tank_tuning_convention", "")
     parts = [f"<p>{_e(info.attrs['name'])} ({_e(info.attrs.get('source', ''))}). {_e(tuning)}.</p>",
-             "<h3>The tank</h3>", _variables_table(info, [n for n in names if n in info]),
+             "<h3>The tank</h3>", _variables_table(info, [n for n in names if n in info]), _gm_loss_text(info, study.ship),
              "<h3>Roll reduction</h3>", _table(rows),
              figure(figures.roll_rao_figure(rao),
-                    f"Roll amplitude per unit wave slope ({DIMENSIONLESS}) in regular beam seas against the wave frequency "
+                    f"Roll amplitude per unit wave slope (dimensionless) in regular beam seas against the wave frequency "
                     f"[rad/s], with the tank fluid frozen (no tank effect) and with the tank (Ribeiro e Silva et al. 2011 "
                     f"eq. 1, linear), and the tank fluid angle: the peak is reduced by "
                     f"{_quantity(rao.attrs['peak_roll_reduction'], '%')}, the roll at w4 by "
@@ -325,9 +404,11 @@ def _column(values, unit: str) -> tuple[list[str], str]:
     tonnes when any reaches a tonne, radians in degrees, '-' for a dimensionless number."""
     values = np.asarray(values)
     if unit == "kg" and values.dtype.kind == "f" and np.nanmax(np.abs(values), initial=0.0) >= 1000:
-        return [format_value(v / 1000) for v in values.tolist()], "t"
+        return [_cell(v, 1e-3) for v in values.tolist()], "t"
     if unit == "rad" and values.dtype.kind == "f":
-        return [format_value(math.degrees(v)) for v in values.tolist()], "deg"
+        return [_cell(v, 180.0 / math.pi) for v in values.tolist()], "deg"
+    if values.dtype.kind == "f":
+        return [_cell(v) for v in values.tolist()], _shown_unit(unit)
     return [format_value(v) for v in values.tolist()], _shown_unit(unit)
 
 
@@ -355,48 +436,188 @@ def _design_dataset(ds: xr.Dataset) -> str:
                      "</tbody></table>" + more)
     wider = [n for n in ds.data_vars if ds[n].ndim > 1]
     if wider:
-        parts.append(f"<p class=\"note\">Not tabulated (more than one dimension): {_e(', '.join(wider))}.</p>")
+        names = "; ".join(ds[n].attrs.get("long_name", n.replace("_", " ")) for n in wider)
+        parts.append(f"<p class=\"note\">Not shown as tables, having more than one dimension: {_e(names)}.</p>")
     notes = [(k, v) for k, v in ds.attrs.items() if k not in PROVENANCE and isinstance(v, (str, int, float))]
     if notes:
-        parts.append(_table([(k, *_display(v, "")) for k, v in notes], ("note", "value", "unit")))
+        parts.append(_table([(k.replace("_", " "), *_display(v, "")) for k, v in notes], ("note", "value", "unit")))
     return "".join(parts)
 
 
-def _design_search_intro(ds: xr.Dataset, figure) -> str:
+def _grid_of_design(ds: xr.Dataset) -> tuple | None:
+    """((lo, hi, n) of w_e / w4, (lo, hi, n) of A_w) of a design search's maps, if it records them."""
+    grid = json.loads(ds.attrs.get("inputs", "{}")).get("grid")
+    return (tuple(grid["frequency_ratio"]), tuple(grid["wave_amplitude"])) if grid else None
+
+
+def _axis_text(lo, hi, n, unit="") -> str:
+    return f"{format_value(lo)}–{format_value(hi)}{unit} ({n} points)"
+
+
+def _cell_area(axis_r, axis_a) -> float:
+    (r0, r1, nr), (a0, a1, na) = axis_r, axis_a
+    return ((r1 - r0) / (nr - 1) if nr > 1 else math.nan) * ((a1 - a0) / (na - 1) if na > 1 else math.nan)
+
+
+def _design_against_maps(ds: xr.Dataset, maps: dict) -> str:
+    """Why the search's unstable areas differ from section 4's: their grids and methods."""
+    grid = _grid_of_design(ds)
+    if grid is None or "without_tank" not in maps:
+        return ""
+    bare = maps["without_tank"]
+    r, a = bare["frequency_ratio"].values, bare["wave_amplitude"].values
+    own = ((float(r.min()), float(r.max()), int(r.size)), (float(a.min()), float(a.max()), int(a.size)))
+    names = {"floquet": "Floquet onset", "time-domain": "time-domain"}
+    method = json.loads(bare.attrs.get("solver_settings", "{}")).get("method", "time-domain")
+    theirs = ds.attrs.get("method", "")
+    if own == grid and method == theirs:
+        return _p("<p class=\"note\">The search's maps have the grid and the method of section 4's: their unstable "
+                  "areas compare directly.</p>")
+    grids = (f"section 4's grid, w_e / w4 {_axis_text(*own[0])} × A_w {_axis_text(*own[1], ' m')}" if own == grid else
+             f"its own grid, w_e / w4 {_axis_text(*grid[0])} × A_w {_axis_text(*grid[1], ' m')} (section 4: "
+             f"{_axis_text(*own[0])} × {_axis_text(*own[1], ' m')})")
+    methods = (f"by section 4's {names.get(method, method)} method" if method == theirs else
+               f"by the {names.get(theirs, theirs)} method (section 4: {names.get(method, method)})")
+    why = []
+    if own != grid:
+        why.append(f"on the grid (a cell is {format_value(_cell_area(*grid))} (w_e / w4 × m) in the search, "
+                   f"{format_value(_cell_area(*own))} in section 4)")
+    if method != theirs:
+        why.append("on the method (the Floquet onset of the upright ship is not the roll from a heel in the time domain)")
+    return _p(f"<p class=\"note\">The search maps every design on {grids}, {methods}. An unstable area counts cells, "
+              f"so it depends {' and '.join(why)}: without tank{_design_area_text(ds)} against "
+              f"{format_value(float(bare.attrs['unstable_area']))} in section 4 (at Fn "
+              f"{format_value(json.loads(bare.attrs.get('inputs', '{}')).get('froude_number'))}). The search ranks designs against each other on its own maps; compare its areas with each other, not "
+              "with section 4's.</p>")
+
+
+def _design_area_text(ds: xr.Dataset) -> str:
+    areas = ds["no_tank_unstable_area"].values
+    return ", ".join(f" {format_value(float(v))} at Fn {format_value(float(fn))}"
+                     for fn, v in zip(ds["froude_number"].values, areas)) + " here"
+
+
+def _html_table(header, rows) -> str:
+    """A table of already-text cells under ``header`` (names with their units)."""
+    head = "".join(f"<th>{_e(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td class=\"value\">{_e(c)}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _cell(value, scale: float = 1.0) -> str:
+    value = float(value)
+    return format_value(value * scale) if math.isfinite(value) else MISSING
+
+
+_OUTCOMES = {0: "evaluated", 1: "the tank does not fit the ship", 2: "over the deadweight limit"}
+
+
+def _design_search_tables(ds: xr.Dataset) -> str:
+    """The search's result as a naval architect reads it: the best design, each speed, every design,
+    the trade-off front; headers in words with units."""
+    units = ds["objective"].attrs.get("units", "m")
+    shown = AREA if units == "m" else units
+    what = ds.attrs.get("objective", "objective").replace("_", " ")
+    parts = []
+    if "best_design" in ds:
+        rows = [("tank tuning w_t / w4 (physical, Lloyd)", _cell(ds["best_tuning_ratio"]), DIMENSIONLESS),
+                ("tank fluid mass", _cell(ds["best_fluid_mass"], 1e-3), "t"),
+                ("tank fluid mass, share of the displacement", _cell(ds["best_mass_ratio"], 100), "%"),
+                ("tank damping ratio eta_t", _cell(ds["best_damping_ratio"]), DIMENSIONLESS),
+                (f"{what} over the speeds, best design", _cell(ds["best_objective"]), shown),
+                (f"{what} over the speeds, without tank", _cell(ds["no_tank_objective"]), shown),
+                ("best design minus without tank", _cell(ds["objective_change"]), shown)]
+        if units == "m" and math.isfinite(float(ds["objective_reduction"])):
+            rows.append(("share removed by the best design", _cell(ds["objective_reduction"]), "%"))
+        from shiproll.studies.design import TANK_DIMENSIONS
+
+        rows += [(f"best tank: {text}", _cell(ds[f"best_tank_{key}"]), "m") for key, text in TANK_DIMENSIONS.items()
+                 if f"best_tank_{key}" in ds]
+        parts += ["<h3>The best design</h3>", _table(rows)]
+    floquet = np.isfinite(ds["no_tank_largest_growth_rate"].values).any()
+    header = ["Froude number", f"unstable area without tank [{AREA}]", f"unstable area, best design [{AREA}]",
+              "unstable area removed [%]"]
+    if floquet:
+        header += ["largest growth rate without tank [1/s]", "largest growth rate, best design [1/s]"]
+    rows = []
+    for k, fn in enumerate(ds["froude_number"].values):
+        row = [format_value(float(fn)), _cell(ds["no_tank_unstable_area"][k]), _cell(ds["best_unstable_area"][k]),
+               _cell(ds["unstable_area_reduction"][k])]
+        if floquet:
+            row += [_cell(ds["no_tank_largest_growth_rate"][k]), _cell(ds["best_largest_growth_rate"][k])]
+        rows.append(row)
+    parts += ["<h3>Each operating speed</h3>", _html_table(header, rows)]
+    speeds = ds["froude_number"].values
+    header = ["design", "found in", "tuning w_t / w4 [-]", "fluid mass [t]", "fluid mass [% of displacement]",
+              "damping ratio eta_t [-]", "outcome", f"{what} over the speeds [{shown}]"]
+    header += [f"unstable area at Fn {format_value(float(fn))} [{AREA}]" for fn in speeds]
+    if floquet:
+        header += [f"largest growth rate at Fn {format_value(float(fn))} [1/s]" for fn in speeds]
+    rows = []
+    shown_rows = min(ds.sizes["design"], TABLE_ROWS)
+    for i in range(shown_rows):
+        level = int(ds["refinement_round"][i])
+        row = [str(int(ds["design"][i])), "the coarse grid" if level == 0 else f"refinement round {level}",
+               _cell(ds["tuning_ratio"][i]), _cell(ds["fluid_mass"][i], 1e-3), _cell(ds["mass_ratio"][i], 100),
+               _cell(ds["damping_ratio"][i]), _OUTCOMES.get(int(ds["status"][i]), str(int(ds["status"][i]))),
+               _cell(ds["objective"][i])]
+        row += [_cell(v) for v in ds["unstable_area"].values[i]]
+        if floquet:
+            row += [_cell(v) for v in ds["largest_growth_rate"].values[i]]
+        rows.append(row)
+    more = (f"<p class=\"note\">The first {shown_rows} of {ds.sizes['design']} designs.</p>"
+            if shown_rows < ds.sizes["design"] else "")
+    parts += ["<h3>Every design evaluated</h3>", _html_table(header, rows) + more]
+    header = ["fluid mass [% of displacement]", "fluid mass [t]", f"smallest {what} at this fluid mass [{shown}]",
+              f"trade-off front: smallest {what} with at most this fluid mass [{shown}]"]
+    rows = [[_cell(m, 100), _cell(f, 1e-3), _cell(at), _cell(front)]
+            for m, f, at, front in zip(ds["front_mass_ratio"].values, ds["front_fluid_mass"].values,
+                                       ds["smallest_objective_at_mass"].values, ds["front_objective"].values)]
+    parts += ["<h3>Trade-off against fluid mass</h3>", _html_table(header, rows)]
+    return "".join(parts)
+
+
+def _design_search_intro(ds: xr.Dataset, figure, maps: dict) -> str:
     """The headline of a ``shiproll.studies.design.design_search`` result and its trade-off figure."""
     what = ds.attrs.get("objective", "objective").replace("_", " ")
     speeds = ", ".join(f"{v:g}" for v in ds["froude_number"].values)
-    aim = (f"leaves the smallest {_e(what)} of the limits-of-stability maps" if ds["objective"].attrs.get("units") == "m"
+    units = ds["objective"].attrs.get("units", "m")
+    aim = (f"leaves the smallest {_e(what)} of the limits-of-stability maps" if units == "m"
            else f"gives the limits-of-stability maps the widest stability margin, the most negative {_e(what)} over "
                 f"their cells (negative: every cell stable, a disturbed roll dying out at least that fast),")
     text = (f"<p>The U-tank design (tuning w_t / w4, fluid-mass ratio, damping ratio eta_t) that {aim} over the "
             f"speeds Fn {_e(speeds)} ({_e(ds.attrs.get('method', ''))} "
             f"maps), within the bounds and the deadweight limit (fluid mass at most "
             f"{_quantity(float(ds['max_mass_ratio']) * float(ds['displacement']), 'kg')}): "
-            f"{_e(ds.attrs.get('search', ''))}. {int(ds['maps_computed'])} maps computed.</p>")
+            f"{_e(ds.attrs.get('search', ''))}. {int(ds['maps_computed'])} maps computed, "
+            f"{int(ds['designs_evaluated']) if 'designs_evaluated' in ds else ds.sizes['design']} designs mapped at "
+            "every speed.</p>")
+    shown = AREA if units == "m" else units
     if "best_design" in ds:
         text += (f"<p>Best design: w_t / w4 = {_number(ds, 'best_tuning_ratio')}, fluid mass "
                  f"{_number(ds, 'best_fluid_mass')} ({_quantity(100 * float(ds['best_mass_ratio']), '%')} of the "
-                 f"displacement), eta_t = {_number(ds, 'best_damping_ratio')}: {_e(what)} {_number(ds, 'best_objective')} "
-                 f"against {_number(ds, 'no_tank_objective')} without a tank.</p>")
+                 f"displacement), eta_t = {_number(ds, 'best_damping_ratio')}: {_e(what)} "
+                 f"{format_value(float(ds['best_objective']))} {_e(shown)} against "
+                 f"{format_value(float(ds['no_tank_objective']))} {_e(shown)} without a tank.</p>")
     else:
         text += "<p>No design within the bounds fits the ship under the deadweight limit.</p>"
-    return text + figure(
+    return _p(text) + _design_against_maps(ds, maps) + figure(
         figures.design_trade_off_figure(ds),
-        f"Tank design search: the {what} over the speeds Fn {speeds} [{ds['objective'].attrs.get('units', 'm')}] of every design evaluated against its fluid "
-        "mass [t] (grey points), the trade-off front (the smallest value reached with at most that fluid mass, line), "
-        "the level without a tank (dashed), the deadweight limit (dotted) and the best design (star).",
+        f"Tank design search: the {what} over the speeds Fn {speeds} [{shown}] of every design evaluated against its "
+        "fluid mass [t] (grey points), the trade-off front (the smallest value reached with at most that fluid mass, "
+        "line), the level without a tank (dashed), the deadweight limit (dotted) and the best design (ringed by a star).",
         f"Trade-off of the tank design search: {what} against fluid mass")
 
 
-def _design_section(design, figure) -> str:
+def _design_section(design, figure, maps: dict) -> str:
     if design is None:
         return ("<p>The tank design search was not run for this report: no result of it was given (the search for "
                 "the tank that leaves the smallest unstable area or the widest stability margin, rendered here "
-                "when it is).</p>")
+                "when it is: <code>shiproll report ... --design DESIGN.toml</code>).</p>")
     if isinstance(design, xr.Dataset):
-        intro = _design_search_intro(design, figure) if design.attrs.get("study") == "design_search" else ""
-        return intro + _design_dataset(design)
+        if design.attrs.get("study") == "design_search":
+            return _design_search_intro(design, figure, maps) + _design_search_tables(design)
+        return _design_dataset(design)
     if isinstance(design, dict):
         units = design.get("units", {})
         rows = _design_rows({k: v for k, v in design.items() if k != "units"}, units if isinstance(units, dict) else {})
@@ -431,11 +652,16 @@ def render_report(study, design=None, title: str | None = None) -> str:
     title = title or f"shiproll report: {ship.attrs['name']}"
     bodies = {"ship": _ship_section(study), "hydrostatics": _hydrostatics_section(study, figure),
               "mathieu": _mathieu_section(study, figure), "maps": _maps_section(study, figure),
-              "tank": _tank_section(study, figure), "design": _design_section(design, figure)}
-    contents = "".join(f"<li><a href=\"#{key}\">{_e(text)}</a></li>" for key, text in SECTIONS)
+              "tank": _tank_section(study, figure), "design": _design_section(design, figure, study.maps)}
+    # a section with nothing to show says so in the contents already
+    empty = {"design": "not run" if design is None else "", "tank": "no tank" if study.tank is None else ""}
+    contents = "".join(f"<li><a href=\"#{key}\">{_e(text)}</a>" + (f" ({empty[key]})" if empty.get(key) else "") + "</li>"
+                       for key, text in SECTIONS)
     sections = "".join(_section(key, i, bodies[key]) for i, (key, _) in enumerate(SECTIONS, 1))
-    meta = (f"shiproll {_e(__version__)}, written {_e(ship.attrs.get('created_utc', ''))} UTC from "
-            f"<code>{_e(ship.attrs['model_file'])}</code>. SI units; angles in degrees.")
+    meta = (f"shiproll {_raw(__version__)}, written {_raw(ship.attrs.get('created_utc', ''))} UTC from the model file "
+            f"{_file_text(ship.attrs['model_file'])}. SI units; angles in degrees; an unstable area in "
+            f"{_e(AREA)} (cells in w_e / w4 and A_w).")
+    meta = _p(meta)
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{_e(title)}</title><style>{STYLE}</style></head><body>"
             f"<header><h1>{_e(title)}</h1><p class=\"meta\">{meta}</p></header>"

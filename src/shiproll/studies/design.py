@@ -48,7 +48,7 @@ from shiproll.descriptions.sweep import FROUDE_KEY, TANK_PRESENT_KEY
 from shiproll.errors import warn
 from shiproll.studies.coupled_design import ship_room
 from shiproll.studies.provenance import coordinate, provenance
-from shiproll.studies.sweep import CONNECT_TIMEOUT, SweepTask, sweep_unstable_areas, task_executor, task_model
+from shiproll.studies.sweep import CONNECT_TIMEOUT, SweepTask, grid_of, sweep_unstable_areas, task_executor, task_model
 
 EVALUATED, DOES_NOT_FIT, OVER_DEADWEIGHT = 0, 1, 2
 STATUS_MEANINGS = "evaluated tank_does_not_fit over_deadweight_limit"
@@ -287,7 +287,10 @@ def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: t
               "froude_number": coordinate(np.asarray(config.froude_numbers), "froude_number", "Froude number", "1"),
               "front_mass_ratio": coordinate(masses, "front_mass_ratio", "tank fluid mass / ship displacement", "1")}
     sweep = config.sweep
+    ratios, amplitudes = grid_of(sweep)
     inputs = {"config": str(config.path), "model": sweep.source, "bounds": {k: list(v) for k, v in config.bounds},
+              "grid": {"frequency_ratio": [float(ratios.min()), float(ratios.max()), int(ratios.size)],
+                       "wave_amplitude": [float(amplitudes.min()), float(amplitudes.max()), int(amplitudes.size)]},
               "max_mass_ratio": config.max_mass_ratio, "froude_numbers": list(config.froude_numbers),
               "objective": config.objective, "points": config.points, "refine": config.refine}
     ds = xr.Dataset(data, coords=coords,
