@@ -431,7 +431,7 @@ def test_report_renders_the_design_section(capsys, folder):
     assert set(outcomes) <= {"evaluated", "the tank does not fit the ship", "over the deadweight limit"}
     # the search's maps are not section 4's (its grid 1.8-2.8 x 0.2-1 m, the report's 2-2.6 x 0.3-0.9 m): said
     note = " ".join(section.split())
-    assert "1.8–2.8 (6 points) × A_w 0.2–1 m (4 points)" in note and "2–2.6 (3 points) × 0.3–0.9 m (2 points)" in note
+    assert "1.8–2.8 (6 points) × Aw 0.2–1 m (4 points)" in note and "2–2.6 (3 points) × 0.3–0.9 m (2 points)" in note
     summary = json.loads(text)
     assert summary["design_search"] == "given" and "design_best_objective" in summary
     one_line_error(*run(capsys, "report", "--preset", "trawler", "--design", folder / "missing.toml", "--out",

@@ -318,9 +318,9 @@ def drawn_texts(fig):
             for tick in axis._update_ticks():
                 texts += [tick.label1, tick.label2]
         if ax.get_legend() is not None:
-            texts += list(ax.get_legend().get_texts())
+            texts += [*ax.get_legend().get_texts(), ax.get_legend().get_title()]
     for legend in fig.legends:
-        texts += list(legend.get_texts())
+        texts += [*legend.get_texts(), legend.get_title()]
     out, seen = [], set()
     for t in texts:
         if id(t) in seen:

@@ -66,6 +66,16 @@ def _caption(fig, text: str, width: int = 130):
         fig.supxlabel(_wrap(text, width), fontsize=7.5, color="0.25", ha="center")
 
 
+def _legend_below(fig, handles, labels=None, note: str = "", width: int = 130, **kw):
+    """A figure legend under the axes, with ``note`` (wrapped) as its heading: a caption and a legend
+    both under the axes would be drawn over each other."""
+    entries = {"handles": handles} if labels is None else {"handles": handles, "labels": labels}
+    legend = fig.legend(**entries, loc="outside lower center", frameon=False, title=_wrap(note, width) if note else None,
+                        title_fontsize=7.5, **{"fontsize": 7.5, **kw})
+    legend.get_title().set_color("0.25")
+    return legend
+
+
 def moment_unit(values, per: str = "") -> tuple[float, str]:
     """Scale and label for moments [N m] on an axis: N m below 10^4, kN m below 10^7, else MN m.
 
@@ -247,7 +257,7 @@ def threshold_curve_figure(ds):
     ax.set_ylabel(r"critical GM variation ratio $h_c = \delta GM/GM$")
     ax.set_title(r"Smallest GM variation that makes roll unstable, $\ddot\phi + 2\zeta\omega_4\dot\phi + "
                  r"\omega_4^2(1 + h\cos\omega_e t)\,\phi = 0$" + f", $\\zeta$ = {zeta:.3g}", fontsize=9)
-    fig.legend(*ax.get_legend_handles_labels(), fontsize=8, loc="outside lower center", frameon=False)  # off the curve
+
     ax.grid(alpha=0.3)
     notes = []
     if len(jumps):
@@ -256,7 +266,7 @@ def threshold_curve_figure(ds):
                      + " where the next tongue's tip (its boundary turning back, a vertical tangent) appears below it.")
     if np.isnan(hc).any():
         notes.append(f"Gaps: stable up to h = {h_max:g} at those frequency ratios.")
-    _caption(fig, " ".join(notes))
+    _legend_below(fig, *ax.get_legend_handles_labels(), note=" ".join(notes), fontsize=8)  # off the curve
     return fig
 
 
@@ -405,9 +415,9 @@ def roll_history_figure(ds):
     title = f"{name}: roll from {heel:.3g} deg heel, " + (what or "no excitation (free roll)")
     source = ds.attrs.get("delta_gm_source", "")
     if source.startswith("given"):
-        title += f"; dGM set by hand ({source}), not from a hull"
+        title += f"; $\\delta GM$ set by hand ({source}), not from a hull"
     elif source:
-        title += "; dGM from the hull on the wave"
+        title += "; $\\delta GM$ from the hull on the wave"
     return roll_histories_figure([ds], ["roll"], title)
 
 
@@ -542,7 +552,8 @@ def tank_response_figure(ds):
         ax.grid(alpha=0.3)
     name = tank.get("name", "")
     a1.set_title("Tank moment on the ship per unit prescribed roll (Ribeiro e Silva et al. 2011, eqs. 10-11)\n"
-                 + _wrap((f"tank '{name}': " if name else "") + _roll_axis_text(z_d, "the tank as given"), 95), fontsize=9)
+                 + _wrap(mathtext(f"tank '{name}': " if name else "") + _roll_axis_text(z_d, "the tank as given"), 95),
+                 fontsize=9)
     _caption(fig, r"The moment depends on the roll-axis height through $a_{\tau 4} = Q_t\,(h_r - z_d)$ (docs/theory.md "
                   "section 6): a comparison with measurements on a rig may use a roll-axis height calibrated to them instead.")
     return fig
@@ -710,7 +721,7 @@ def tank_tuning_figure(ds):
     ax.set_ylabel(r"tank tuning $\omega_t/\omega_4$ (physical formula; $\omega_4$ fluid frozen)")
     ax.set_title("U-tank tuning study: linear ship + tank in regular beam seas,\nthe tank resized at each point "
                  "(duct height for the tuning, length for the mass)", fontsize=9)
-    fig.legend(*ax.get_legend_handles_labels(), fontsize=7.5, loc="outside lower center", frameon=False)  # off the data
+    _legend_below(fig, *ax.get_legend_handles_labels())  # off the data
     return fig
 
 
@@ -861,7 +872,7 @@ def gm_along_wave_figure(ds):
     if "wave_length" in inputs:
         wave = f" {inputs['wave_length']:.4g} m long, {inputs['wave_height']:.3g} m high" + (
             " (simplified Smith correction)" if inputs.get("smith") else "")
-    ax.set_title(f"GM along the passage of a wave{wave}\nfirst harmonic dGM = {ds.attrs['delta_gm']:.3f} m about the mean "
+    ax.set_title(f"GM along the passage of a wave{wave}\nfirst harmonic $\\delta GM$ = {ds.attrs['delta_gm']:.3f} m about the mean "
                  f"(half the range {ds.attrs['delta_gm_half_range']:.3f} m)", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -1029,7 +1040,7 @@ def _run_text(ds, label) -> str:
     return text
 
 
-def coupled_time_series_figure(datasets, labels=None, title=None, subject="heave, roll and pitch in regular head seas"):
+def coupled_time_series_figure(datasets, labels=None, title=None, subject="heave, roll and pitch in regular waves"):
     """Heave, roll, pitch and tank fluid angle of the coupled model against time (Neves et al.
     (2007) Figs. 5-6 in kind), several runs overlaid (e.g. with and without tank): on the left the
     whole record as its envelope (lowest and highest value over each two encounter periods, so that
@@ -1096,7 +1107,7 @@ def coupled_time_series_figure(datasets, labels=None, title=None, subject="heave
     close[0].set_title("close-up: the last six encounter periods", fontsize=8.5)
     whole[-1].set_xlabel("time [s]")
     close[-1].set_xlabel("time [s]", fontsize=8)
-    fig.legend(handles=handles, loc="outside lower center", ncols=1, fontsize=8, frameon=False)
+    _legend_below(fig, handles, fontsize=8)
     if title is None:
         ship = _ship_label(first.get("ship", "ship"))
         title = (f"{ship}: {subject}, Fn {first.get('froude_number', math.nan):.2f} head seas, "
@@ -1108,7 +1119,7 @@ def coupled_time_series_figure(datasets, labels=None, title=None, subject="heave
     return fig
 
 
-def coupled_time_series(datasets, path, labels=None, title=None, subject="heave, roll and pitch in regular head seas"):
+def coupled_time_series(datasets, path, labels=None, title=None, subject="heave, roll and pitch in regular waves"):
     """Write :func:`coupled_time_series_figure` to ``path`` (PNG); returns the path."""
     return _save(coupled_time_series_figure(datasets, labels, title, subject), path)
 
@@ -1252,8 +1263,8 @@ def stability_map_figure(ds, value_range=None):
                 transform=ax.transAxes, ha="center", va="center", fontsize=10,
                 bbox={"boxstyle": "round", "facecolor": "w", "alpha": 0.85, "edgecolor": "0.6"})
     _map_axes(ax)
-    if handles:
-        ax.legend(handles=handles, fontsize=7.5, loc="upper left")
+    if handles:  # below the map: at the top left it would cover the largest wave amplitudes
+        _legend_below(fig, handles)
     tank = inputs.get("tank", "none")
     ship = _ship_label(inputs.get("ship", "ship"))
     how = "Floquet onset, upright heave-pitch response" if floquet else (
@@ -1303,12 +1314,12 @@ def stability_boundaries_figure(ds):
     ax.set_xlim(xe[0], xe[-1])
     ax.set_ylim(ye[0], ye[-1])
     _map_axes(ax)
-    ax.legend(handles=handles, fontsize=7.5, loc="upper left")
+    _legend_below(fig, handles, note=mathtext(f"tank tuning convention: {ds.attrs.get('tuning_convention', '')}"),
+                  width=120)  # off the boundaries
     inputs = _inputs(ds)
     ax.set_title(_wrap(mathtext(f"{ds.attrs.get('figure', 'Limits of stability')}: {_ship_label(inputs.get('ship', 'ship'))}, "
                                 f"{ds.attrs.get('tank', '')}; fixed {ds.attrs.get('fixed', 'none')}; unstable (or capsized) "
                                 "inside each line"), 95), fontsize=8.5)
-    _caption(fig, mathtext(f"tank tuning convention: {ds.attrs.get('tuning_convention', '')}"), 120)
     return fig
 
 
@@ -1334,12 +1345,12 @@ def quasi_static_gm_figure(ds):
     """
     x = ds["frequency_ratio"].values
     fig, (top, bottom) = _new((8.2, 7.0), 2, 1, sharex=True)
-    top.plot(x, ds["gm_ratio"].values, "k.-", label="h = dGM/GM of the hull on the wave met (quasi-static)")
+    top.plot(x, ds["gm_ratio"].values, "k.-", label=r"$h = \delta GM/GM$ of the hull on the wave met (quasi-static)")
     if "dynamic_gm_ratio" in ds:
         top.plot(x, ds["dynamic_gm_ratio"].values, "m.-",
                  label="h along the coupled model's upright heave-pitch response (dynamic)")
-    top.plot(x, ds["h_critical"].values, "r--", label=f"damped Mathieu threshold, zeta = {ds.attrs['damping_ratio']:.3f}")
-    top.set_ylabel("h = dGM/GM [-]")
+    top.plot(x, ds["h_critical"].values, "r--", label=f"damped Mathieu threshold, $\\zeta$ = {ds.attrs['damping_ratio']:.3f}")
+    top.set_ylabel(r"$h = \delta GM/GM$ [-]")
     top.legend(fontsize=7.5)
     top.grid(alpha=0.3)
     bottom.plot(x, ds["heave_amplitude"].values, "b.-", label="heave amplitude [m]")
@@ -1352,7 +1363,7 @@ def quasi_static_gm_figure(ds):
     fig.suptitle(_wrap(f"{_ship_label(inputs.get('ship', 'ship'))}: GM variation met along the frequency axis of "
                        f"Neves et al. (2007) Figs. 7-11, Fn {ds.attrs['froude_number']:.2f} head seas, "
                        f"$A_w$ = {ds.attrs['wave_amplitude']:.3g} m", 110), fontsize=9)
-    _caption(fig, ds.attrs.get("note", ""), 120)
+    _caption(fig, mathtext(ds.attrs.get("note", "")), 120)
     return fig
 
 

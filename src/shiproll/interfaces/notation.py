@@ -18,6 +18,7 @@ _SYMBOLS = (
     (r"w_([etn])", r"\omega_{}", "ω<sub>{}</sub>"),
     (r"eta_t", r"\eta_t", "η<sub>t</sub>"),
     (r"dGM", r"\delta GM", "δGM"),
+    (r"A_w", r"A_w", "A<sub>w</sub>"),
     (r"xi_t", r"\xi_t", "ξ<sub>t</sub>"),
     (r"sigma\^2", r"\sigma^2", "σ<sup>2</sup>"),
     (r"omega", r"\omega", "ω"),

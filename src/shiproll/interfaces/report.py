@@ -609,14 +609,14 @@ def _design_search_intro(ds: xr.Dataset, figure, maps: dict) -> str:
         f"Trade-off of the tank design search: {what} against fluid mass")
 
 
-def _design_section(design, figure, maps: dict) -> str:
+def _design_section(design, figure, maps: dict | None = None) -> str:
     if design is None:
         return ("<p>The tank design search was not run for this report: no result of it was given (the search for "
                 "the tank that leaves the smallest unstable area or the widest stability margin, rendered here "
                 "when it is: <code>shiproll report ... --design DESIGN.toml</code>).</p>")
     if isinstance(design, xr.Dataset):
         if design.attrs.get("study") == "design_search":
-            return _design_search_intro(design, figure, maps) + _design_search_tables(design)
+            return _design_search_intro(design, figure, maps or {}) + _design_search_tables(design)
         return _design_dataset(design)
     if isinstance(design, dict):
         units = design.get("units", {})
