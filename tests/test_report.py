@@ -293,6 +293,9 @@ def test_header_names_the_model_file_not_where_it_is_installed(study, model):
     header = re.search(r"<header>(.*?)</header>", text, flags=re.S).group(1)
     assert str(model.path.parent) not in text and "site-packages" not in text
     assert "trawler_model.toml" in header and "bundled with shiproll" in header
+    import importlib.metadata
+
+    assert f"numpy {importlib.metadata.version('numpy')}" in header  # the versions the numbers depend on
 
 
 def test_contents_say_which_sections_have_nothing(study, model):

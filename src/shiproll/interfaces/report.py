@@ -659,9 +659,10 @@ def render_report(study, design=None, title: str | None = None) -> str:
     contents = "".join(f"<li><a href=\"#{key}\">{_e(text)}</a>" + (f" ({empty[key]})" if empty.get(key) else "") + "</li>"
                        for key, text in SECTIONS)
     sections = "".join(_section(key, i, bodies[key]) for i, (key, _) in enumerate(SECTIONS, 1))
-    meta = (f"shiproll {_raw(__version__)}, written {_raw(ship.attrs.get('created_utc', ''))} UTC from the model file "
-            f"{_file_text(ship.attrs['model_file'])}. SI units; angles in degrees; an unstable area in "
-            f"{_e(AREA)} (cells in w_e / w4 and A_w).")
+    versions = ", ".join(f"{k} {v}" for k, v in json.loads(ship.attrs.get("library_versions", "{}")).items())
+    meta = (f"shiproll {_raw(__version__)} ({_e(versions)}), written {_raw(ship.attrs.get('created_utc', ''))} UTC "
+            f"from the model file {_file_text(ship.attrs['model_file'])}. SI units; angles in degrees; an unstable area "
+            f"in {_e(AREA)} (cells in w_e / w4 and A_w).")
     meta = _p(meta)
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{_e(title)}</title><style>{STYLE}</style></head><body>"
