@@ -2,6 +2,22 @@
 
 from shiproll.interfaces.cli import main
 
+# a study file of a ship without a hull: [ship], a [waves] wave as long as the default ship, [parametric]
+SHIP = """[ship]
+displacement = 170000.0
+gm = 0.37
+roll_radius_of_gyration = 2.12
+added_roll_inertia = 6.96e4
+roll_damping_ratio = 0.05
+c3 = 0.5
+[waves]
+length = 21.0
+amplitude = 1.0
+speed_kn = 0.5
+[parametric]
+delta_gm = 0.1
+"""
+
 
 def run(capsys, *args):
     """Exit code, stdout and stderr of ``shiproll ARGS``."""

@@ -68,6 +68,8 @@ STUDY_ARGS = {
                      "--positions", "4"],
     "hull hydrodynamics": ["--precomputed"],
     "validate": ["omae2011"],
+    "damping ikeda": ["--length", "21", "--breadth", "6.2", "--draft", "2.15", "--block-coefficient", "0.6",
+                      "--midship-coefficient", "0.95", "--og", "-0.5", "--roll-amplitude-deg", "10", "--frequency", "0.86"],
 }
 
 
@@ -78,8 +80,9 @@ def test_out_checked_before_the_study_runs_for_every_command(capsys, tmp_path):
             continue
         words = name.split()
         args = STUDY_ARGS.get(name) or []
-        if name in ("decay", "forced"):
+        if name in ("decay", "forced", "design", "sweep"):  # a file that is not read: the --out error comes first
             args = [tmp_path / "not-read.csv"]
+            args[0].write_text("time,angle\n")
         suffix = OTHER_OUT.get(name, ".nc")
         target = missing / f"x{suffix}" if suffix else missing
         one_line_error(*run(capsys, *words, *args, "--out", target), "--out", "does not exist")

@@ -177,11 +177,6 @@ def test_bad_flags_are_one_line_errors(capsys, tmp_path, args, words):
     assert not (tmp_path / "x.nc").exists()
 
 
-def test_out_is_required(capsys):
-    one_line_error(*run(capsys, "simulate", "--preset", "trawler"), "--out")
-    one_line_error(*run(capsys, "map", "--preset", "trawler"), "--out")
-
-
 @pytest.mark.parametrize("old,new,words", [
     ("duct_width = 3.6", "duct_width = 8.0", ["does not fit in the hull", "wide"]),  # a tank wider than the ship
     ("pitch_radius_of_gyration = 5.25", "", ["missing key 'pitch_radius_of_gyration'"]),

@@ -142,7 +142,7 @@ def test_validate_omae2011(capsys, tmp_path):
     ("time,angle\n0,1\n1,abc\n", "row 3, column 'angle'"),
     ("time,angle\n0,1\n0,2\n" + "".join(f"{i},{i}\n" for i in range(1, 20)), "time must increase"),
     ("time,angle\n" + "".join(f"{i * 0.1},{'nan' if i == 5 else math.sin(i * 0.1)}\n" for i in range(200)), "NaN"),
-    ("time,angle\n" + "".join(f"{i * 0.01},{math.sin(i * 0.01)}\n" for i in range(500)), "shorter than two periods"),
+    ("time,angle\n" + "".join(f"{i * 0.01},{10 * math.sin(i * 0.01)}\n" for i in range(500)), "shorter than two periods"),
 ])
 def test_decay_bad_files(capsys, tmp_path, content, flag):
     path = tmp_path / "bad.csv"
@@ -158,7 +158,9 @@ def test_decay_bad_files(capsys, tmp_path, content, flag):
     (["forced", "/no/file.csv"], "file not found"),
     (["decay", "x.csv", "--plot", "x.jpg"], "--plot"),
 ])
-def test_tank_cli_bad_input(capsys, args, flag):
+def test_tank_cli_bad_input(capsys, tmp_path, monkeypatch, args, flag):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "x.csv").write_text("time,angle\n")  # a record, not read: the --plot error comes first
     code, out, err = run(capsys, *args)
     assert code == 2 and out == "" and err.count("\n") == 1 and flag in err
 

@@ -157,7 +157,7 @@ def test_the_verdict_flips_at_the_kg_where_dgm1_over_gm_reaches_r_pr(trawler):
 
 def test_the_constants_and_their_sources_go_with_the_result(trawler):
     ds = parametric_roll_level1(trawler.offsets, trawler.kg, displacement=trawler.displacement)
-    assert "MSC.1/Circ.1627" in ds.attrs["criteria"]
+    assert "MSC.1/Circ.1627" in ds.attrs["criteria"] and ds.attrs["criteria"].endswith("Level 1")
     assert ds.attrs["constants_checked_against_the_circular"].startswith("no:")
     assert "0.0167" in ds.attrs["source_wave_steepness"]
     assert all(ds[v].attrs.get("units") for v in ("delta_gm1", "gm", "d_h", "d_l", "length", "depth"))

@@ -188,6 +188,7 @@ def test_c1_conditions_by_hand(ship, tables):
 
 def test_c2_averages_seven_speed_cases(ship, tables):
     ds = level2_verdict(ship, tables, SERVICE_SPEED)
+    assert ds.attrs["criteria"].endswith("Level 2") and "Level 1" not in ds.attrs["criteria"]  # a Level 2 run says so
     assert [h for h, _ in speed_cases(SERVICE_SPEED, CONSTANTS)] == ["head"] * 3 + ["zero speed"] + ["following"] * 3
     omega = math.sqrt(2 * math.pi * GRAVITY / 20.979)
     k = 2 * math.pi / 20.979

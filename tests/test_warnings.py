@@ -9,20 +9,7 @@ import pytest
 from shiproll.descriptions.presets import preset_path
 from shiproll.interfaces.cli import main
 
-SHIP = """[ship]
-displacement = 170000.0
-gm = 0.37
-roll_radius_of_gyration = 2.12
-added_roll_inertia = 6.96e4
-roll_damping_ratio = 0.05
-c3 = 0.5
-[waves]
-length = 21.0
-amplitude = 1.0
-speed_kn = 0.5
-[parametric]
-delta_gm = 0.1
-"""
+from cli_helpers import SHIP
 
 
 def run(capsys, *args):
@@ -41,9 +28,8 @@ def study(tmp_path, text, name="s.toml"):
 @pytest.mark.parametrize("edit,words", [
     (("roll_damping_ratio = 0.05", "roll_damping_ratio = 5"), ["roll_damping_ratio: 5 is overdamped", "0.05"]),
     (("displacement = 170000.0", "displacement = 170.0"), ["displacement: 170 kg", "170000 kg"]),
-    (("length = 21.0", "frequency = 8.0"), ["frequency: 8 rad/s", "period = 8"]),
-    (("length = 21.0", "period = 0.6"), ["period: 0.6 s", "frequency = 0.6"]),
-    (("amplitude = 1.0", "amplitude = 3.0"), ["steeper than the breaking limit"]),
+    (("length = 21.0\namplitude = 1.0", "frequency = 8.0\namplitude = 0.05"), ["frequency: 8 rad/s", "period = 8"]),
+    (("length = 21.0\namplitude = 1.0", "period = 0.6\namplitude = 0.02"), ["period: 0.6 s", "frequency = 0.6"]),
 ])
 def test_implausible_study_values_warn_and_go_on(capsys, tmp_path, edit, words):
     code, out, err = run(capsys, "mathieu", "params", study(tmp_path, SHIP.replace(*edit)), "--json")

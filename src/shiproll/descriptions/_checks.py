@@ -5,6 +5,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from shiproll.descriptions.constants import KNOT
 from shiproll.errors import ShiprollInputError, warn
 
 
@@ -40,6 +41,38 @@ def damping_ratio(value, name: str, source: str | None = None) -> float:
     if zeta > 1.0:
         warn(f"{_where(name, source)}: {zeta:g} is overdamped (> 1); if {zeta:g} % is meant, give {zeta / 100:g}")
     return zeta
+
+
+def under_a_tonne(mass: float, name: str, source: str | None = None) -> None:
+    """Warn when a mass displacement [kg] is under a tonne: a model-scale ship, or tonnes given as kg."""
+    if mass < 1000.0:
+        warn(f"{_where(name, source)}: {mass:g} kg is less than a tonne: a model-scale ship, or tonnes given where kg "
+             f"are meant ({mass * 1000:g} kg)?")
+
+
+MAX_SHIP_SPEED_KN = 60.0  # faster than any displacement ship or fast ferry sails
+
+
+def ship_speed(speed: float, name: str, source: str | None = None, unit: str = "m/s") -> None:
+    """Warn when a ship speed [m/s] is over :data:`MAX_SHIP_SPEED_KN` (``name`` was given in ``unit``,
+    m/s or kn): no ship sails that fast, so the value or its unit is likely a slip."""
+    knots = speed / KNOT
+    if knots > MAX_SHIP_SPEED_KN:
+        given = f"{knots:g} kn" if unit == "kn" else f"{speed:g} m/s ({knots:.4g} kn)"
+        warn(f"{_where(name, source)}: {given} is faster than ships sail (over {MAX_SHIP_SPEED_KN:g} kn): check the value "
+             f"and its unit ({'knots' if unit == 'kn' else 'm/s'})")
+
+
+# larger than any ship's (the longest ships are about 460 m long, 70 m broad, 30 m deep in the water)
+SHIP_DIMENSION_LIMITS = {"long": 500.0, "broad": 100.0, "deep": 50.0}  # [m]
+
+
+def ship_dimension(value: float, what: str, name: str, source: str | None = None) -> None:
+    """Warn when a ship's length, breadth or draft [m] (``what``: "long", "broad", "deep") is beyond
+    :data:`SHIP_DIMENSION_LIMITS`: millimetres or centimetres given where metres are meant?"""
+    if value > SHIP_DIMENSION_LIMITS[what]:
+        warn(f"{_where(name, source)}: a ship {value:g} m {what} (over {SHIP_DIMENSION_LIMITS[what]:g} m): millimetres or "
+             "centimetres given where metres are meant?")
 
 
 def integer(value, name: str, source: str | None = None, *, ge=None) -> int:

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shiproll.descriptions._checks import damping_ratio, integer, no_unknown_keys, number
+from shiproll.descriptions._checks import damping_ratio, integer, no_unknown_keys, number, ship_speed
 from shiproll.descriptions.constants import GRAVITY
 from shiproll.descriptions.files import KNOT, SHIP_KEYS, HullShip, read_toml, ship_from_mapping
 from shiproll.descriptions.ship import RollShip
@@ -270,6 +270,10 @@ def model_from_mapping(data: dict, path: Path) -> ModelFile:
     unknown = sorted(set(data) - set(SECTIONS) - {"ship"})
     if unknown:
         raise ShiprollInputError(f"{path}: unknown section [{unknown[0]}]; expected one of {sorted(SECTIONS | {'ship': 0})}")
+    if "model" not in data:  # an empty file, or a study or sweep file given where a model file is expected
+        raise ShiprollInputError(f"{path}: missing section [model]; expected a model file with [model] kind = one of "
+                                 f"{list(MODEL_KINDS)} ('shiproll presets export trawler DIR --kind \"coupled model\"' "
+                                 "writes one)")
     model = _section(data, "model", path, MODEL_KEYS)
     kind = model.get("kind")
     if kind not in MODEL_KINDS:
@@ -344,4 +348,9 @@ def with_speed_kn(model: ModelFile, speed_kn, source: str) -> ModelFile:
         raise ShiprollInputError(f"{source}: speed_kn: the {model.kind} model has no hull length; give froude_number")
     length = model.ship.ship.loading.offsets.length
     speed = number(speed_kn, "speed_kn", source, ge=0) * KNOT
-    return replace(model, encounter=replace(model.encounter, froude_number=speed / math.sqrt(GRAVITY * length)))
+    ship_speed(speed, "speed_kn", source, "kn")
+    froude = speed / math.sqrt(GRAVITY * length)
+    if froude >= 1:  # as froude_number: the model is a displacement ship's
+        raise ShiprollInputError(f"{source}: speed_kn: {speed_kn:g} kn is Fn = {froude:.3g} on the hull's {length:.4g} m; "
+                                 "expected Fn < 1")
+    return replace(model, encounter=replace(model.encounter, froude_number=froude))

@@ -39,23 +39,22 @@ A [ship]'s ``name`` titles figures and reports; without one they take the file's
 
 import csv
 import math
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from shiproll.descriptions._checks import exactly_one, integer, no_unknown_keys, number
-from shiproll.descriptions.constants import GRAVITY
+from shiproll.descriptions._checks import exactly_one, integer, no_unknown_keys, number, ship_speed
+from shiproll.descriptions._input_files import read_toml, text_lines
+from shiproll.descriptions.constants import GRAVITY, KNOT
 from shiproll.descriptions.hull import HullLoading, hull_loading_from_mapping
 from shiproll.descriptions.linear import LinearSystem
 from shiproll.descriptions.presets import hull_preset
 from shiproll.descriptions.ship import GZTable, RollShip
 from shiproll.descriptions.tank import TANK_KEYS, UTank
-from shiproll.descriptions.waves import RegularWave
-from shiproll.errors import ShiprollInputError, warn
+from shiproll.descriptions.waves import RegularWave, check_breaking, check_frequency_slips, heading_radians
+from shiproll.errors import ShiprollInputError
 
-KNOT = 1852.0 / 3600.0  # [m/s]
 
 SHIP_KEYS = {"hull", "displacement", "gm", "roll_inertia", "roll_radius_of_gyration", "added_roll_inertia",
              "added_inertia_fraction", "roll_damping", "roll_damping_ratio", "quadratic_roll_damping",
@@ -139,27 +138,10 @@ class StudyFile:
         return value
 
 
-def read_toml(path) -> dict:
-    path = Path(path)
-    try:
-        with path.open("rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise ShiprollInputError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ShiprollInputError(f"{path}: not valid TOML: {exc}") from None
-    except (IsADirectoryError, PermissionError) as exc:
-        raise ShiprollInputError(f"{path}: cannot be read: {exc.strerror}") from None
-
-
 def read_gz_table(path) -> GZTable:
     """CSV with a header and columns ``heel_deg`` [deg] and ``gz`` [m]."""
     path = Path(path)
-    try:
-        with path.open(newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    except FileNotFoundError:
-        raise ShiprollInputError(f"{path}: file not found") from None
+    rows = list(csv.DictReader(text_lines(path)))
     if not rows or not {"heel_deg", "gz"} <= set(rows[0]):
         found = sorted(rows[0]) if rows else []
         raise ShiprollInputError(f"{path}: expected columns heel_deg, gz; received {found}")
@@ -230,20 +212,15 @@ def waves_from_mapping(m: dict, source: str) -> WaveInput:
         omega = 2 * math.pi / number(m["period"], "period", source, gt=0)
     else:
         omega = math.sqrt(GRAVITY * 2 * math.pi / number(m["length"], "length", source, gt=0))
-    if which == "frequency" and omega > 4.0:
-        warn(f"{source}: frequency: {omega:g} rad/s is a wave {2 * math.pi * GRAVITY / omega**2:.3g} m long; if {m['frequency']:g} "
-             f"is the wave period in s, write period = {m['frequency']:g}")
-    if which == "period" and m["period"] < 2.0:
-        warn(f"{source}: period: {m['period']:g} s is a wave {GRAVITY * m['period']**2 / (2 * math.pi):.3g} m long; if "
-             f"{m['period']:g} is a frequency in rad/s, write frequency = {m['period']:g}")
+    check_frequency_slips(omega if which == "frequency" else None, m["period"] if which == "period" else None,
+                          ("frequency", "period"), source)
     speed_key = exactly_one(m, ("speed", "speed_kn"), source, required=False)
     speed = 0.0 if speed_key is None else number(m[speed_key], speed_key, source, ge=0) * (KNOT if speed_key == "speed_kn" else 1.0)
-    heading = math.radians(number(m.get("heading_deg", 180.0), "heading_deg", source))
+    ship_speed(speed, speed_key, source, "kn" if speed_key == "speed_kn" else "m/s")
+    heading = heading_radians(m.get("heading_deg", 180.0), "heading_deg", source)
     wave = RegularWave(frequency=omega, amplitude=number(m.get("amplitude", 0.0), "amplitude", source, ge=0),
                        heading=heading, speed=speed)
-    if 2 * wave.amplitude > wave.length / 7:
-        warn(f"{source}: amplitude: a wave {2 * wave.amplitude:g} m high and {wave.length:.3g} m long is steeper than "
-             "the breaking limit H/lambda = 1/7; amplitude is half the height")
+    check_breaking(2 * wave.amplitude, wave.length, "amplitude", source, given="amplitude")
     return WaveInput(wave, number(m.get("effective_slope_factor", 1.0), "effective_slope_factor", source, ge=0))
 
 
@@ -320,9 +297,8 @@ def _split_header(cell: str) -> tuple[str, str | None]:
 def column_names(path) -> list[str]:
     """The column names of a CSV record's header, without their units ([] if it cannot be read)."""
     try:
-        with Path(path).open(newline="") as fh:
-            header = next(csv.reader(line for line in fh if line.strip() and not line.startswith("#")), None)
-    except (OSError, UnicodeDecodeError):
+        header = next(csv.reader(text_lines(path)), None)
+    except ShiprollInputError:  # reported when the record is read
         return []
     return [_split_header(h.strip())[0] for h in header or []]
 
@@ -339,15 +315,9 @@ def read_columns(path, required: tuple[str, ...], flags: dict | None = None) -> 
     """
     path = Path(path)
     flags = flags or {}
-    try:
-        with path.open(newline="") as fh:
-            reader = csv.reader(line for line in fh if line.strip() and not line.startswith("#"))
-            header = next(reader, None)
-            rows = list(reader)
-    except FileNotFoundError:
-        raise ShiprollInputError(f"{path}: file not found") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise ShiprollInputError(f"{path}: cannot be read as CSV text: {exc}") from None
+    reader = csv.reader(text_lines(path))
+    header = next(reader, None)
+    rows = list(reader)
     if header is None:
         raise ShiprollInputError(f"{path}: empty file; expected a header with columns {', '.join(required)}")
     cells = [h.strip() for h in header]

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from shiproll.descriptions._checks import exactly_one, integer, no_unknown_keys, number
-from shiproll.descriptions.constants import SEA_WATER_DENSITY
+from shiproll.descriptions._checks import _where, exactly_one, integer, no_unknown_keys, number, ship_dimension, under_a_tonne
+from shiproll.descriptions._input_files import text_lines
+from shiproll.descriptions.constants import GRAVITY, SEA_WATER_DENSITY
 from shiproll.errors import ShiprollInputError, warn
 
 
@@ -57,8 +58,7 @@ class HullOffsets:
             clean.append((z, y))
         object.__setattr__(self, "stations", x)
         object.__setattr__(self, "sections", tuple(clean))
-        if x[-1] - x[0] > 500.0:
-            warn(f"{src}: a hull {x[-1] - x[0]:g} m long: offsets in millimetres or centimetres where metres are meant?")
+        ship_dimension(x[-1] - x[0], "long", "offsets", src)
 
     @property
     def length(self) -> float:
@@ -68,6 +68,18 @@ class HullOffsets:
     def depth(self) -> float:
         """Lowest deck-edge height over the stations [m]."""
         return float(min(z[-1] for z, _ in self.sections))
+
+    @property
+    def keel(self) -> float:
+        """Height of the hull's lowest point above the baseline [m]."""
+        return float(min(z[0] for z, _ in self.sections))
+
+    @property
+    def volume_to_deck(self) -> float:
+        """Volume inside the offsets up to each section's deck edge [m^3] (trapezoidal rule): at least
+        what the hull can displace before its deck goes under (the plausibility of a loading)."""
+        areas = [2.0 * float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(z))) for z, y in self.sections]
+        return float(np.sum(0.5 * (np.array(areas[1:]) + np.array(areas[:-1])) * np.diff(self.stations)))
 
     def half_breadth(self, index: int, z: float) -> float:
         """Half-breadth of section ``index`` at height z (0 below or above the section)."""
@@ -90,13 +102,9 @@ def read_offsets(path, name: str | None = None) -> HullOffsets:
     """Offsets CSV in long format with a header ``x,z,y``; one row per point, stations in any
     order, each section bottom to top."""
     path = Path(path)
-    try:
-        with path.open(newline="") as fh:
-            reader = csv.DictReader(line for line in fh if line.strip() and not line.startswith("#"))
-            rows = list(reader)
-            header = reader.fieldnames or []
-    except FileNotFoundError:
-        raise ShiprollInputError(f"{path}: file not found") from None
+    reader = csv.DictReader(text_lines(path))
+    rows = list(reader)
+    header = reader.fieldnames or []
     if not {"x", "z", "y"} <= {h.strip() for h in header}:
         raise ShiprollInputError(f"{path}: expected columns x, z, y; received {', '.join(header) or 'none'}")
     sections: dict[float, list] = {}
@@ -283,6 +291,44 @@ def _form_offsets(m: dict, source: str, name: str | None) -> HullOffsets:
     return replace(offsets, source=f"{source} form {form!r}")  # later messages (cannot float, ...) name the file
 
 
+LIGHT_LOADING = 0.01  # a displacement under this fraction of the hull's volume to its deck is no ship's loading
+
+
+def light_loading(hull, displacement: float, density: float = SEA_WATER_DENSITY) -> bool:
+    """Whether a displacement [kg] is under :data:`LIGHT_LOADING` of what the ``hull`` displaces to its deck."""
+    return displacement < LIGHT_LOADING * hull.volume_to_deck * density
+
+
+def check_loading(hull, kg=None, displacement=None, density: float = SEA_WATER_DENSITY, source: str | None = None,
+                  kg_name: str = "kg", displacement_name: str = "displacement") -> None:
+    """Check a loading against its ``hull`` (``HullOffsets``, or a mesh with ``keel`` and
+    ``volume_to_deck``) before anything is computed on it.
+
+    KG [m] at or below the keel is an error (G cannot lie below the hull's lowest point), and so is a
+    displacement [kg] more than the hull displaces immersed to its deck (it would sink; a weight in N
+    given as the mass?). A displacement under a tonne, or under 1 % of what the hull displaces to its
+    deck (a hull barely touching the water: tonnes given where kg are meant?), warns: the GM and the
+    waves computed on it would be those of a floating shell.
+    """
+    if kg is not None and kg <= hull.keel:
+        raise ShiprollInputError(f"{_where(kg_name, source)}: KG = {kg:g} m puts G at or below the keel ({hull.keel:g} m above "
+                                 f"the baseline); KG is the height of G above the baseline [m], expected KG > {hull.keel:g}")
+    if displacement is None:
+        return
+    deck = hull.volume_to_deck * density
+    if displacement > deck:
+        raise ShiprollInputError(f"{_where(displacement_name, source)}: {displacement:g} kg sinks the hull, which displaces "
+                                 f"{deck:.4g} kg immersed to its deck; a weight in N given where the mass in kg is meant "
+                                 f"({displacement / GRAVITY:.4g} kg)?")
+    if light_loading(hull, displacement, density):
+        slip = (f"tonnes given where kg are meant ({displacement * 1000:g} kg)?" if 1000 * displacement <= deck else
+                "expected the ship's mass displacement in kg")
+        warn(f"{_where(displacement_name, source)}: {displacement:g} kg is {100 * displacement / deck:.2g} % of the {deck:.4g} kg "
+             f"the hull displaces to its deck (it barely touches the water): {slip}")
+    else:
+        under_a_tonne(displacement, displacement_name, source)
+
+
 def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loader) -> HullLoading:
     """A [hull] table: ``offsets`` (CSV path), ``preset`` or ``form`` (a form generator with its
     parameters as keys, :data:`TRAWLER_FORM`); ``draft`` or ``displacement``; ``kg``; optionally
@@ -312,11 +358,13 @@ def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loade
     if draft is not None and draft >= offsets.depth:
         raise ShiprollInputError(f"{source}: draft: expected less than the depth {offsets.depth:g} m of the hull "
                                  f"(its lowest deck edge), received {draft:g}")
-    return HullLoading(offsets, number(m["kg"], "kg", source),
-                       draft=draft,
-                       displacement=number(m["displacement"], "displacement", source, gt=0) if load == "displacement" else None,
-                       density=number(m.get("density", SEA_WATER_DENSITY), "density", source, gt=0),
-                       trim=math.radians(number(m.get("trim_deg", 0.0), "trim_deg", source, gt=-20, lt=20)))
+    loading = HullLoading(offsets, number(m["kg"], "kg", source),
+                          draft=draft,
+                          displacement=number(m["displacement"], "displacement", source, gt=0) if load == "displacement" else None,
+                          density=number(m.get("density", SEA_WATER_DENSITY), "density", source, gt=0),
+                          trim=math.radians(number(m.get("trim_deg", 0.0), "trim_deg", source, gt=-20, lt=20)))
+    check_loading(offsets, loading.kg, loading.displacement, loading.density, source)
+    return loading
 
 
 def mesh_from_offsets(offsets: HullOffsets, girth_points: int | None = None):

@@ -3,7 +3,6 @@
 source; plain numbers, checked when read."""
 
 import math
-import tomllib
 from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from shiproll.descriptions._checks import number
+from shiproll.descriptions._input_files import read_toml
 from shiproll.errors import ShiprollInputError
 
 SCALARS = ("wave_steepness", "wave_length_ratio", "draft_change_fraction", "full_load_draft_fraction",
@@ -95,13 +95,7 @@ def _entry(table, key: str, source: str):
 
 def _read(path: Path) -> dict:
     """The data file's TOML, with its [source] table checked."""
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ShiprollInputError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ShiprollInputError(f"{path}: not valid TOML: {exc}") from None
+    data = read_toml(path)
     head = data.get("source")
     if not isinstance(head, dict) or not isinstance(head.get("document"), str):
         raise ShiprollInputError(f"{path}: [source] document: expected the text naming the criteria, received {head!r}")

@@ -5,9 +5,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shiproll.descriptions._checks import damping_ratio, exactly_one, number
+from shiproll.descriptions._checks import damping_ratio, exactly_one, number, under_a_tonne
 from shiproll.descriptions.constants import GRAVITY
-from shiproll.errors import ShiprollInputError, warn
+from shiproll.errors import ShiprollInputError
 
 
 @dataclass(frozen=True)
@@ -114,13 +114,16 @@ class RollShip:
         gz_table=None,
         name="ship",
         source="RollShip",
+        displacement_checked=False,
     ):
         """Build from the quantities a naval architect usually has.
 
         Give exactly one of ``roll_inertia`` [kg m^2] / ``roll_radius_of_gyration`` [m];
         at most one of ``added_roll_inertia`` [kg m^2] / ``added_inertia_fraction`` [-] (of I_x);
         at most one of ``roll_damping`` [N m s/rad] / ``roll_damping_ratio`` [-] (of critical,
-        with the calm-water GM; needs GM > 0).
+        with the calm-water GM; needs GM > 0). ``displacement_checked``: the displacement comes from a
+        hull loading already checked against its hull (``descriptions.hull.check_loading``), so a
+        displacement under a tonne is not said twice.
         """
         given = dict(
             roll_inertia=roll_inertia,
@@ -131,9 +134,8 @@ class RollShip:
             roll_damping_ratio=roll_damping_ratio,
         )
         mass = number(displacement, "displacement", source, gt=0)
-        if mass < 1000.0:
-            warn(f"{source}: displacement: {mass:g} kg is less than a tonne: a model-scale ship, or tonnes given "
-                 f"where kg are meant ({mass * 1000:g} kg)?")
+        if not displacement_checked:
+            under_a_tonne(mass, "displacement", source)
         gm = number(gm, "gm", source)
         if exactly_one(given, ("roll_inertia", "roll_radius_of_gyration"), source) == "roll_inertia":
             inertia = number(roll_inertia, "roll_inertia", source, gt=0)

@@ -5,10 +5,58 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shiproll.descriptions._checks import number
+from shiproll.descriptions._checks import _where, number
 from shiproll.descriptions.constants import GRAVITY
 from shiproll.errors import ShiprollInputError, warn
 
+MAX_HEADING_DEG = 360.0  # a heading is given within one turn either way of following seas
+BREAKING_STEEPNESS = 1.0 / 7.0  # the steepest regular wave H / lambda: 0.142 (Michell 1893), rounded as usual
+PERIOD_LIKE_FREQUENCY = 4.0  # [rad/s] a 3.9 m wave: a larger "frequency" is more likely a period in s
+FREQUENCY_LIKE_PERIOD = 2.0  # [s] a 6.2 m wave: a shorter "period" is more likely a frequency in rad/s
+
+
+def heading_radians(heading_deg, name: str = "heading_deg", source: str | None = None) -> float:
+    """A wave heading given in degrees, in radians: 180 head seas, 90 beam seas, 0 following seas.
+
+    Headings are accepted within -360 to 360 deg (a turn either way, -90 and 270 the same beam sea)
+    and used as given; beyond that a value is an error rather than silently taken modulo 360 (400
+    for 40 deg is more likely a slip than a heading).
+    """
+    value = number(heading_deg, name, source)
+    if abs(value) > MAX_HEADING_DEG:
+        raise ShiprollInputError(f"{_where(name, source)}: expected a heading within -360 to 360 deg (180 head seas, "
+                                 f"90 beam seas, 0 following seas), received {value:g}")
+    return math.radians(value)
+
+
+def wave_length_of(frequency: float) -> float:
+    """Deep-water wave length 2 pi g / omega^2 [m] of a wave of frequency omega [rad/s]."""
+    return 2 * math.pi * GRAVITY / frequency**2
+
+
+def check_frequency_slips(frequency: float | None, period: float | None, names: tuple[str, str], source: str | None = None,
+                          fixes: tuple[str, str] = ("write period = {}", "write frequency = {}")) -> None:
+    """Warn when a wave frequency [rad/s] looks like a period in s (over 4 rad/s: a wave under 3.9 m)
+    or a period [s] like a frequency in rad/s (under 2 s: a wave under 6.2 m). ``names`` are the key
+    or flag of each, ``fixes`` what to write instead, with ``{}`` for the value."""
+    if frequency is not None and frequency > PERIOD_LIKE_FREQUENCY:
+        warn(f"{_where(names[0], source)}: {frequency:g} rad/s is a wave {wave_length_of(frequency):.3g} m long; if "
+             f"{frequency:g} is the wave period in s, {fixes[0].format(f'{frequency:g}')}")
+    if period is not None and period < FREQUENCY_LIKE_PERIOD:
+        warn(f"{_where(names[1], source)}: {period:g} s is a wave {wave_length_of(2 * math.pi / period):.3g} m long; if "
+             f"{period:g} is a frequency in rad/s, {fixes[1].format(f'{period:g}')}")
+
+
+def check_breaking(height: float, length: float, name: str, source: str | None = None, given: str = "height") -> None:
+    """A regular wave higher than the breaking limit H / lambda = 1/7 cannot exist: a one-line error
+    naming ``name`` (the key or flag of the wave's ``given`` "height" or "amplitude") with the
+    largest one a wave of that length can have."""
+    highest = BREAKING_STEEPNESS * length
+    if height > highest:
+        most = f"a height of at most {highest:.4g} m" if given == "height" else \
+            f"an amplitude (half the height) of at most {highest / 2:.4g} m"
+        raise ShiprollInputError(f"{_where(name, source)}: a wave {height:.4g} m high and {length:.4g} m long is steeper "
+                                 f"than the breaking limit H/lambda = 1/7; expected {most}")
 
 
 def encounter_frequency(wave_frequency, speed, heading):
@@ -92,15 +140,29 @@ class RegularWave:
         is no encounter period, an error.
         """
         we = self.encounter_frequency
-        if abs(we) < 1e-6 * self.frequency:
-            raise ShiprollInputError(
-                f"{source}: the ship moves with the waves (encounter frequency {we:.3g} rad/s, speed "
-                f"{self.speed:.4g} m/s, wave phase speed {self.frequency / self.wavenumber:.4g} m/s): no encounter period")
+        if self.rides_with_the_waves:
+            raise ShiprollInputError(f"{source}: {self.encounter_note()}")
         if we < 0:
-            warn(f"{source}: the ship overtakes the waves (encounter frequency {we:.4g} rad/s in following seas at "
-                 f"{self.speed:.4g} m/s, faster than the wave crests' {self.frequency / self.wavenumber / abs(math.cos(self.heading)):.4g} m/s "
-                 f"along the ship): the crests pass from bow to stern at |omega_e| = {abs(we):.4g} rad/s, which is used")
+            warn(f"{source}: {self.encounter_note()}, which is used")
         return abs(we)
+
+    @property
+    def rides_with_the_waves(self) -> bool:
+        """|omega_e| ~ 0: the ship moves with the crests (surf-riding), no encounter period."""
+        return abs(self.encounter_frequency) < 1e-6 * self.frequency
+
+    def encounter_note(self) -> str | None:
+        """What an encounter frequency that is not positive means, in one line (None when it is positive)."""
+        we = self.encounter_frequency
+        if self.rides_with_the_waves:
+            return (f"the ship moves with the waves (encounter frequency {we:.3g} rad/s, speed {self.speed:.4g} m/s, wave "
+                    f"phase speed {self.frequency / self.wavenumber:.4g} m/s): no encounter period")
+        if we < 0:
+            crests = self.frequency / self.wavenumber / abs(math.cos(self.heading))
+            return (f"the ship overtakes the waves (encounter frequency {we:.4g} rad/s in following seas at "
+                    f"{self.speed:.4g} m/s, faster than the wave crests' {crests:.4g} m/s along the ship): the crests pass "
+                    f"from bow to stern at |omega_e| = {abs(we):.4g} rad/s")
+        return None
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,8 @@ _NAME_UNITS = {"frequency": "rad/s", "frequencies": "rad/s", "speed": "m/s", "wa
                "mean_gm_shift": "m", "delta_gm": "m", "delta_gm_half_range": "m", "crest_x": "m",
                "angle_of_vanishing_stability": "deg", "heel_at_max_gz": "deg", "h_critical": "1", "duration": "s",
                "final_time": "s", "peak_roll_reduction": "%", "best_peak_roll_reduction": "%",
-               "peak_moment_ratio": "N m/rad", "capsize_time": "s"}
+               "peak_moment_ratio": "N m/rad", "capsize_time": "s", "heave_amplitude": "m", "tank_fluid_mass": "kg",
+               "unstable_area": "m"}
 LIST_SHOWN = 6  # a longer list is shown by its first values and its length
 
 

@@ -6,10 +6,9 @@ the plane n . (p - p0) = 0, n = (-sin theta, sin phi cos theta, cos phi cos thet
 library, whose volume and centroid are exact for the triangulated surface. Calm water only.
 """
 
-from pathlib import Path
-
 import numpy as np
 
+from shiproll.descriptions._input_files import check_input_file
 from shiproll.errors import ShiprollInputError
 from shiproll.models.hydrostatics import Immersion
 
@@ -41,12 +40,20 @@ class MeshGeometry:
         self.bottom, self.depth, self.length = float(lo[2]), float(hi[2]), float(hi[0] - lo[0])
         self.x = None  # no stations: waves are not supported on the mesh path
 
+    @property
+    def keel(self) -> float:
+        """Height of the mesh's lowest point above the baseline [m]."""
+        return self.bottom
+
+    @property
+    def volume_to_deck(self) -> float:
+        """The closed hull's volume [m^3]: what it displaces immersed to its deck."""
+        return float(abs(self.mesh.volume))
+
     @classmethod
     def from_file(cls, path):
         trimesh = _trimesh()
-        path = Path(path)
-        if not path.exists():
-            raise ShiprollInputError(f"{path}: file not found")
+        path = check_input_file(path)
         try:
             mesh = trimesh.load(path, force="mesh")
         except Exception as exc:  # the library raises many kinds for a bad file

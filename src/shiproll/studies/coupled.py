@@ -316,6 +316,12 @@ def in_blocks(run_block, y0, p, progress=None, *, capsize_angle, block: int = BL
     return batch.BatchResult(**joined, sample_times=None, samples=None)
 
 
+def _span(values) -> str:
+    """'0.2' for one value, '0.2 to 0.5' for several (4 significant figures)."""
+    lo, hi = float(np.min(values)), float(np.max(values))
+    return f"{lo:.4g}" if f"{lo:.4g}" == f"{hi:.4g}" else f"{lo:.4g} to {hi:.4g}"
+
+
 def _check_table_covers(model: CoupledModel, we, omega, heading: float) -> None:
     """A one-line error naming the frequency ratio when the hydrodynamic table does not cover the
     encounter frequencies (radiation) or the wave frequencies (diffraction) of the points."""
@@ -323,9 +329,9 @@ def _check_table_covers(model: CoupledModel, we, omega, heading: float) -> None:
     lo, hi = table.frequency[0], table.frequency[-1]
     if we.min() < lo or we.max() > hi:
         raise ShiprollInputError(
-            f"frequency_ratio: w_e / w4 from {we.min() / w4:.4g} to {we.max() / w4:.4g} (w_e up to {we.max():.4g} rad/s) "
-            f"leaves the hydrodynamic table's {lo:g} to {hi:g} rad/s; give ratios within "
-            f"{lo / w4:.3g} to {hi / w4:.3g} (--frequency-ratio)")
+            f"frequency_ratio: w_e / w4 = {_span(we / w4)} [-] is w_e = {_span(we)} rad/s (w4 = {w4:.4g} rad/s), outside "
+            f"the hydrodynamic table's {lo:g} to {hi:g} rad/s; give w_e / w4 within {lo / w4:.3g} to {hi / w4:.3g} [-] "
+            "(--frequency-ratio)")
     if table.diffraction is not None:
         lo, hi = table.wave_frequency[0], table.wave_frequency[-1]
         if omega.min() < lo or omega.max() > hi:

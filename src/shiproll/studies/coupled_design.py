@@ -65,7 +65,7 @@ def ship_room(model: ModelFile) -> ShipRoom:
     loading = ship.ship.loading
     statics = hydrostatics(loading.offsets, loading.kg, loading.draft, loading.displacement, loading.density, loading.trim)
     roll = RollShip.from_particulars(displacement=statics["displacement"], gm=statics["gm"], name=ship.ship.name,
-                                     **ship.ship.particulars)
+                                     displacement_checked=True, **ship.ship.particulars)
     return ShipRoom(float(statics["displacement"]), roll.natural_frequency, loading.offsets, loading.kg,
                     float(statics["lcb"]))
 

@@ -49,7 +49,8 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
     in calm water or on a ``wave`` (then trim is always balanced: the ship sits on the wave).
 
     GZ = (horizontal position of G) - (that of B) across the heeled ship, positive when righting.
-    A heel at which no balance is found is NaN with its reason in attrs (a recorded outcome).
+    A heel at which no balance is found is NaN with its reason in attrs (a recorded outcome):
+    ``problems`` lists them, ``unbalanced_heels`` counts them.
     """
     base = hydrostatics(offsets, kg, draft, displacement, density, trim)
     geom = geometry(offsets)
@@ -94,7 +95,7 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
                                          "free_trim": free_trim, "wave": wave},
                             {"integration": "trapezoid over stations, exact polygons"}),
                "gm": base["gm"] if wave is None else gm_on_wave(offsets, kg, wave, base["draft"], density),
-               "problems": "; ".join(problems) or "none"},
+               "problems": "; ".join(problems) or "none", "unbalanced_heels": len(problems)},
     )
     ds.attrs["angle_of_vanishing_stability"] = vanishing_angle(heels, gz)
     ds.attrs["max_gz"] = float(np.nanmax(gz)) if np.isfinite(gz).any() else math.nan

@@ -218,7 +218,7 @@ def parametric_roll_level1(offsets: HullOffsets, kg: float, draft: float | None 
                       "midship_coefficient": midship_coefficient_value, "full_load_draft": full_load_draft,
                       "route": route},
                      {"constants_file": constants.path, "crest_positions": round(1 / constants.crest_spacing)}),
-        "criteria": constants.document,
+        "criteria": f"{constants.document}, Level 1",
         "constants_checked_against_the_circular": "yes" if all(constants.checked.values()) else
         "no: " + ", ".join(k for k, v in constants.checked.items() if not v) + " taken from " + constants.secondary,
         **sources,
@@ -277,4 +277,4 @@ def level1_against_kg(offsets: HullOffsets, kgs, draft: float | None = None, dis
                                           {"hull": offsets.name, "draft": draft, "displacement": displacement,
                                            "bilge_keel_area": bilge_keel_area, "sharp_bilge": sharp_bilge},
                                           {"constants_file": constants.path}),
-                             "criteria": constants.document, **attrs})
+                             "criteria": f"{constants.document}, Level 1", **attrs})

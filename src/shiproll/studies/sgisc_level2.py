@@ -357,7 +357,7 @@ def _dataset(v: dict, ship: HullShip, constants: ParametricRollLevel2Constants) 
                                                       "damping_ratio": v["damping_ratio"]},
                      {"constants_file": constants.path, "steps_per_period": STEPS_PER_PERIOD,
                       "fine_heel_step_deg": FINE_HEEL_STEP_DEG}),
-        "criteria": constants.document,
+        "criteria": f"{constants.document}, Level 2",
         "constants_checked_against_the_circular": _provenance_of_constants(constants),
         **{f"source_{k}": s for k, s in constants.sources.items()},
         "roll_damping": v["damping_source"],
@@ -463,7 +463,7 @@ def level2_against_kg(ship: HullShip, kgs, service_speed: float, *, bilge_keel_l
         attrs={**provenance("sgisc_parametric_roll_level2_against_kg",
                             {"ship": ship.name, "service_speed": service_speed, "damping_ratio": damping_ratio},
                             {"constants_file": constants.path}),
-               "criteria": constants.document, "r_pr1": constants.r_pr1, "r_pr2": constants.r_pr2,
+               "criteria": f"{constants.document}, Level 2", "r_pr1": constants.r_pr1, "r_pr2": constants.r_pr2,
                "critical_kg": float(kgs[hits[0]]) if hits.size else math.nan,
                "undetermined_kgs": ", ".join(f"{k:g} m" for k in open_kgs) or "none",
                "tables_kg": tables.kg})

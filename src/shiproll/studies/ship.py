@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from shiproll.descriptions.files import HullShip, Parametric, StudyFile
-from shiproll.descriptions.hull import HullLoading
+from shiproll.descriptions.hull import LIGHT_LOADING, HullLoading, light_loading
 from shiproll.descriptions.ship import GZTable, RollShip
 from shiproll.descriptions.tank import check_tank_fits, check_tank_mass
 from shiproll.descriptions.waves import RegularWave
@@ -41,7 +41,8 @@ def roll_ship(spec: HullShip) -> RollShip:
     heel, gz = heel[ok], gz[ok]
     table = GZTable(np.radians(heel), gz, source=f"{spec.hull_file} (GZ of the hull, sinkage balanced)")
     return RollShip.from_particulars(displacement=statics["displacement"], gm=statics["gm"], gz_table=table,
-                                     name=spec.name, source=f"{spec.hull_file}", **spec.particulars)
+                                     name=spec.name, source=f"{spec.hull_file}", displacement_checked=True,
+                                     **spec.particulars)
 
 
 def gm_variation(loading: HullLoading, wave: RegularWave, positions: int = WAVE_POSITIONS,
@@ -61,8 +62,12 @@ def gm_variation(loading: HullLoading, wave: RegularWave, positions: int = WAVE_
     passage = gm_along_wave(loading.offsets, loading.kg, length, 2 * wave.amplitude, positions, loading.draft,
                             loading.displacement, loading.density)
     if passage.attrs["problems"] != "none":
+        mass = hydrostatics(loading.offsets, loading.kg, loading.draft, loading.displacement, loading.density)["displacement"]
+        fix = (f"the loading is light ({mass:.4g} kg, under {100 * LIGHT_LOADING:g} % of what the hull displaces to its "
+               "deck): check the [hull] displacement (in kg)" if light_loading(loading.offsets, mass, loading.density)
+               else "give a smaller amplitude")
         raise ShiprollInputError(f"{source}: a wave {length:.4g} m long and {2 * wave.amplitude:.4g} m high: "
-                                 f"{passage.attrs['problems']}; give a smaller amplitude")
+                                 f"{passage.attrs['problems']}; {fix}")
     along = "" if cos_heading > 0.9999 else f" (apparent length {length:.4g} m at heading {heading_deg:g} deg)"
     return Parametric(
         delta_gm=passage.attrs["delta_gm"], phase=0.0, mean_shift=passage.attrs["mean_gm_shift"],

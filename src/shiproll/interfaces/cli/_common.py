@@ -100,7 +100,60 @@ def _frequencies(spec, flag="--frequencies", unit="rad/s"):
     return np.linspace(start, stop, count)
 
 
-file_argument = click.argument("file", required=False, type=click.Path(path_type=Path))
+class InputFile(click.ParamType):
+    """A FILE argument or option: the Path of an existing file, checked as the command line is parsed
+    (a missing file or a folder is a one-line error naming it, and the option that gave it)."""
+
+    name = "file"
+
+    def convert(self, value, param, ctx):
+        from shiproll.descriptions._input_files import check_input_file
+
+        if ctx is not None and ctx.resilient_parsing:
+            return Path(value)
+        return check_input_file(value, param.opts[0] if isinstance(param, click.Option) else None)
+
+
+INPUT_FILE = InputFile()
+file_argument = click.argument("file", required=False, type=INPUT_FILE)
+
+_OUTPUT_ERRORS = "shiproll.output_errors"
+
+
+def output_check(check):
+    """A click callback for an output path (--out, --plot) from ``check(value) -> value``: its error
+    is kept until every other argument has been parsed (:class:`ShiprollCommand`), so that a
+    mistyped FILE or flag is reported before any complaint about where the result goes."""
+
+    def callback(ctx, param, value):
+        if value is None or ctx.resilient_parsing:
+            return value
+        try:
+            return check(value)
+        except ShiprollInputError as exc:
+            ctx.meta.setdefault(_OUTPUT_ERRORS, []).append(exc)
+            return value
+
+    return callback
+
+
+class ShiprollCommand(click.Command):
+    """A command that raises the first output-path error (:func:`output_check`) once all its
+    arguments are parsed, before the command runs."""
+
+    def parse_args(self, ctx, args):
+        rest = super().parse_args(ctx, args)
+        errors = ctx.meta.pop(_OUTPUT_ERRORS, None)
+        if errors and not ctx.resilient_parsing:
+            raise errors[0]
+        return rest
+
+
+class ShiprollGroup(click.Group):
+    """The command groups: their commands are :class:`ShiprollCommand`, their subgroups of this class."""
+
+    command_class = ShiprollCommand
+    group_class = type
 
 
 class PresetOption(click.Option):
@@ -137,7 +190,7 @@ def _study_preset_option():
 
 preset_option = _study_preset_option()
 hull_option = click.option(
-    "--hull", type=click.Path(path_type=Path),
+    "--hull", type=INPUT_FILE,
     help="A [hull] TOML file (offsets or preset, and loading): displacement, GM, the GZ curve and the GM "
          "variation on the [waves] wave come from this hull, replacing [ship] gm, c3, c5, gz_table and [parametric].")
 json_option = click.option("--json", "as_json", is_flag=True, help="Print a JSON summary (and nothing else) on stdout.")
@@ -146,19 +199,17 @@ json_option = click.option("--json", "as_json", is_flag=True, help="Print a JSON
 def out_option(suffixes=(".nc", ".csv", ".png"), what="the result"):
     """``--out FILE``, checked (suffix, folder) before the study runs."""
 
-    def check(ctx, param, value):
-        if value is None or ctx.resilient_parsing:
-            return value
-        from shiproll.interfaces.output import check_out_path as check_path
+    def check(value):
+        from shiproll.interfaces.output import check_out_path
 
-        return check_path(value, "--out", suffixes)
+        return check_out_path(value, "--out", suffixes)
 
     kinds = suffixes[0] if len(suffixes) == 1 else f"{', '.join(suffixes[:-1])} or {suffixes[-1]}"
-    return click.option("--out", type=click.Path(path_type=Path), callback=check, metavar="FILE",
+    return click.option("--out", type=click.Path(path_type=Path), callback=output_check(check), metavar="FILE",
                         help=f"Write {what} to this file ({kinds}); its folder must exist.")
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=ShiprollGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="shiproll")
 def cli():
     """shiproll: roll stability of ships in waves.

@@ -10,6 +10,7 @@ from shiproll.descriptions.presets import COUPLED, TANK
 from shiproll.errors import ShiprollInputError
 from shiproll.interfaces.cli._common import (
     FLOAT,
+    INPUT_FILE,
     PresetOption,
     _emit,
     _note,
@@ -17,12 +18,13 @@ from shiproll.interfaces.cli._common import (
     cli,
     json_option,
     out_option,
+    output_check,
     preset_option_for,
 )
 
 NONE = "none"
 
-config_argument = click.argument("config", metavar="[CONFIG]", required=False, type=click.Path(path_type=Path))
+config_argument = click.argument("config", metavar="[CONFIG]", required=False, type=INPUT_FILE)
 model_preset_option = preset_option_for(COUPLED, what="instead of CONFIG (the default ship with its U-tank)")
 
 
@@ -57,14 +59,12 @@ def _design_options(f):
 
 
 def _plot_option(what):
-    def check(ctx, param, value):
-        if value is None or ctx.resilient_parsing:
-            return value
+    def check(value):
         from shiproll.interfaces.output import check_out_path
 
         return check_out_path(value, "--plot", (".png",))
 
-    return click.option("--plot", type=click.Path(path_type=Path), callback=check, metavar="FILE.png",
+    return click.option("--plot", type=click.Path(path_type=Path), callback=output_check(check), metavar="FILE.png",
                         help=f"Also draw {what} (PNG); its folder must exist.")
 
 
@@ -158,7 +158,8 @@ def _write(ds, out, plot, figure_name):
     from shiproll.interfaces import figures
     from shiproll.interfaces.output import write_result
 
-    write_result(ds, out)
+    if out is not None:
+        write_result(ds, out)
     if plot is not None:
         write_result(ds, plot, getattr(figures, figure_name), flag="--plot")
 
@@ -194,8 +195,6 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
     from shiproll.studies.coupled import simulate
     from shiproll.studies.coupled_design import tank_design
 
-    if out is None:
-        raise ShiprollInputError("--out: expected the file for the time series (.nc or .csv), received none")
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring)
     model = _run_settings(model, initial_heel_deg, duration, capsize_angle_deg)
     ratio = _number(frequency_ratio, "--frequency-ratio", gt=0) or model.encounter.frequency_ratio
@@ -210,7 +209,7 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
             *(k for k in ("outside_fit_box", "tank_beyond_model") if k in ds.attrs))
     summary = {"model": model.kind, "frequency_ratio": ratio, "wave_amplitude": amplitude,
                "froude_number": model.encounter.froude_number, **dataset_summary(ds, [], keys),
-               **tank_design(model, room), "out": str(out), "plot": str(plot) if plot else None}
+               **tank_design(model, room), "out": str(out) if out else None, "plot": str(plot) if plot else None}
     _emit(summary, as_json)
 
 
@@ -254,8 +253,6 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
     from shiproll.studies.coupled import stability_map
     from shiproll.studies.coupled_design import tank_design
 
-    if out is None:
-        raise ShiprollInputError("--out: expected the file for the map (.nc or .csv), received none")
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring)
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
@@ -269,7 +266,7 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
     keys = ("unstable_fraction", "capsized_fraction", "failed_fraction", "n_points", "unstable_area",
             *(k for k in ("outside_fit_box_fraction", "tank_beyond_model_fraction") if k in ds.attrs))
     summary = {"model": model.kind, "method": method, "froude_number": model.encounter.froude_number,
-               **dataset_summary(ds, [], keys), **tank_design(model, room), "out": str(out),
+               **dataset_summary(ds, [], keys), **tank_design(model, room), "out": str(out) if out else None,
                "plot": str(plot) if plot else None}
     _emit(summary, as_json)
 
@@ -297,7 +294,7 @@ FULL_GRID = ("1.5:3.0:31", "0.05:1.0:20")
 @click.option("--integrator", type=click.Choice(["fast", "scipy"]), default="fast", show_default=True,
               help="As in 'shiproll map'.")
 @click.option("--out", "out_dir", type=click.Path(path_type=Path), required=True, metavar="DIR",
-              callback=lambda ctx, param, value: _check_dir(value, ctx), help="Folder for the maps, figures and tables "
+              callback=output_check(lambda value: _check_dir(value)), help="Folder for the maps, figures and tables "
                                                                              "(created if its parent exists).")
 @json_option
 def study_neves2007(config, preset, tank, frequency_ratio, wave_amplitude, quick, method, integrator, out_dir, as_json):
@@ -353,9 +350,7 @@ def study_neves2007(config, preset, tank, frequency_ratio, wave_amplitude, quick
     _emit(summary, as_json, lines)
 
 
-def _check_dir(value, ctx):
-    if value is None or ctx.resilient_parsing:
-        return value
+def _check_dir(value):
     from shiproll.interfaces.output import check_out_dir
 
     return check_out_dir(value, "--out")

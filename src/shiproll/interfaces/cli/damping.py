@@ -11,6 +11,7 @@ from shiproll.descriptions.presets import SHIP_TANK, STUDY
 from shiproll.errors import ShiprollInputError
 from shiproll.interfaces.cli._common import (
     FLOAT,
+    INPUT_FILE,
     _emit_dataset,
     _finite,
     _frequencies,
@@ -61,12 +62,15 @@ def damping_ikeda(length, breadth, draft, block_coefficient, midship_coefficient
     and frequency. Outside the method's ranges (B/d 2.5-4.5, C_B 0.5-0.85, C_m 0.9-0.99, OG/d
     -1.5-0.2, omega sqrt(B/2g) <= 1, bilge keels l/L 0.05-0.4 and b/B 0.01-0.06) it still computes
     and lists the ranges left (docs/theory.md section 12)."""
+    from shiproll.descriptions._checks import ship_dimension
     from shiproll.studies.damping import ikeda_point
 
     for value, flag in ((length, "--length"), (breadth, "--breadth"), (draft, "--draft"),
                         (roll_amplitude_deg, "--roll-amplitude-deg"), (frequency, "--frequency"),
                         (density, "--density")):
         _positive(value, flag)
+    for value, what, flag in ((length, "long", "--length"), (breadth, "broad", "--breadth"), (draft, "deep", "--draft")):
+        ship_dimension(value, what, flag)
     _finite(og, "--og")
     _nonnegative(bilge_keel_length, "--bilge-keel-length")
     _nonnegative(bilge_keel_breadth, "--bilge-keel-breadth")
@@ -84,7 +88,7 @@ def _amplitudes_deg(spec: str):
 
 
 @hull.command("damping")
-@click.argument("file", required=False, type=click.Path(path_type=Path))
+@click.argument("file", required=False, type=INPUT_FILE)
 @preset_option_for(STUDY, SHIP_TANK, what="instead of FILE (a study whose [ship] names its hull)")
 @click.option("--amplitudes-deg", default="1:30:30", show_default=True, help="Roll amplitudes START:STOP:COUNT [deg].")
 @click.option("--frequency", type=FLOAT, help="Roll frequency [rad/s] (default: the ship's roll natural frequency).")

@@ -1,10 +1,8 @@
 """CLI: the tank design search over the sweep machinery (``shiproll design``)."""
 
-from pathlib import Path
-
 import click
 
-from shiproll.interfaces.cli._common import _emit, _note, _progress_factory, cli, json_option, out_option
+from shiproll.interfaces.cli._common import INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, out_option
 from shiproll.interfaces.cli.coupled import _plot_option
 
 
@@ -36,7 +34,7 @@ def design_lines(summary: dict) -> list[str]:
 
 
 @cli.command("design")
-@click.argument("config", type=click.Path(path_type=Path))
+@click.argument("config", type=INPUT_FILE)
 @click.option("--workers", type=int, metavar="N",
               help="Run the maps on a Dask LocalCluster of N worker processes (extra 'distributed'); default this process.")
 @click.option("--scheduler", metavar="ADDR", help="Run the maps on the Dask cluster whose scheduler is at ADDR (tcp://HOST:PORT).")

@@ -14,7 +14,6 @@ from shiproll.interfaces.cli._common import (
     _study_file,
     _positive,
     _nonnegative,
-    _finite,
     file_argument,
     preset_option_for,
     json_option,
@@ -47,23 +46,48 @@ def demo(out_dir, quick):
 @cli.command()
 @click.option("--wave-frequency", type=FLOAT, help="Absolute wave frequency omega [rad/s].")
 @click.option("--wave-period", type=FLOAT, help="Wave period [s].")
+@click.option("--wave-length", type=FLOAT, help="Wave length [m] (deep water).")
 @click.option("--speed", type=FLOAT, default=0.0, show_default=True, help="Ship speed U [m/s].")
 @click.option("--speed-kn", type=FLOAT, help="Ship speed [kn] (instead of --speed).")
 @click.option("--heading-deg", type=FLOAT, default=180.0, show_default=True,
-              help="Wave heading chi [deg]: 180 head seas, 90 beam seas, 0 following seas.")
+              help="Wave heading chi [deg], -360 to 360: 180 head seas, 90 beam seas, 0 following seas.")
 @json_option
-def encounter(wave_frequency, wave_period, speed, speed_kn, heading_deg, as_json):
-    """Encounter frequency omega_e = omega - omega^2 U cos(chi) / g (Conceição & Neves section 2.1)."""
-    from shiproll.descriptions.files import KNOT
-    from shiproll.descriptions.waves import RegularWave
+def encounter(wave_frequency, wave_period, wave_length, speed, speed_kn, heading_deg, as_json):
+    """Encounter frequency omega_e = omega - omega^2 U cos(chi) / g (Conceição & Neves section 2.1).
 
-    if (wave_frequency is None) == (wave_period is None):
-        raise ShiprollInputError("give exactly one of --wave-frequency, --wave-period")
-    omega = _positive(wave_frequency, "--wave-frequency") if wave_period is None else 2 * math.pi / _positive(wave_period, "--wave-period")
-    u = _nonnegative(speed_kn * KNOT, "--speed-kn") if speed_kn is not None else _nonnegative(speed, "--speed")
-    wave = RegularWave(frequency=omega, heading=math.radians(_finite(heading_deg, "--heading-deg")), speed=u)
-    _emit({"wave_frequency": omega, "speed": u, "heading_deg": heading_deg, "encounter_frequency": wave.encounter_frequency,
-           "wave_length": wave.length}, as_json)
+    Give the wave by one of its frequency, period or length. A negative omega_e (following seas,
+    the ship overtaking the crests) is printed as computed, with a warning: the crests then pass
+    from bow to stern at |omega_e|.
+    """
+    from shiproll.descriptions._checks import ship_speed
+    from shiproll.descriptions.constants import GRAVITY, KNOT
+    from shiproll.descriptions.waves import RegularWave, check_frequency_slips, heading_radians
+    from shiproll.errors import warn
+
+    given = [flag for flag, value in (("--wave-frequency", wave_frequency), ("--wave-period", wave_period),
+                                      ("--wave-length", wave_length)) if value is not None]
+    if len(given) != 1:
+        raise ShiprollInputError("give exactly one of --wave-frequency, --wave-period, --wave-length; received "
+                                 f"{', '.join(given) or 'none'}")
+    if wave_frequency is not None:
+        omega = _positive(wave_frequency, "--wave-frequency")
+    elif wave_period is not None:
+        omega = 2 * math.pi / _positive(wave_period, "--wave-period")
+    else:
+        omega = math.sqrt(2 * math.pi * GRAVITY / _positive(wave_length, "--wave-length"))
+    check_frequency_slips(wave_frequency, wave_period, ("--wave-frequency", "--wave-period"),
+                          fixes=("give --wave-period {}", "give --wave-frequency {}"))
+    if speed_kn is not None:
+        u = _nonnegative(speed_kn, "--speed-kn") * KNOT
+        ship_speed(u, "--speed-kn", unit="kn")
+    else:
+        u = _nonnegative(speed, "--speed")
+        ship_speed(u, "--speed")
+    wave = RegularWave(frequency=omega, heading=heading_radians(heading_deg, "--heading-deg"), speed=u)
+    if wave.encounter_note() is not None:
+        warn(wave.encounter_note())
+    _emit({"wave_frequency": omega, "wave_period": 2 * math.pi / omega, "wave_length": wave.length, "speed": u,
+           "heading_deg": heading_deg, "encounter_frequency": wave.encounter_frequency}, as_json)
 
 
 @cli.command()

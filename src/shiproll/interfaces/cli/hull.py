@@ -8,12 +8,14 @@ import click
 from shiproll.descriptions.constants import SEA_WATER_DENSITY
 from shiproll.descriptions.presets import HULL, SHIP_TANK, STUDY
 from shiproll.descriptions.restoring import DEFAULT_FIT_RANGES
+from shiproll.descriptions.waves import check_breaking
 
 # a hull command takes a hull preset, or a study whose ship names its hull (the default ship's)
 HULL_PRESET_KINDS = (HULL, STUDY, SHIP_TANK)
-from shiproll.errors import ShiprollInputError
+from shiproll.errors import ShiprollInputError, warn
 from shiproll.interfaces.cli._common import (
     FLOAT,
+    INPUT_FILE,
     _write_out,
     _emit,
     _note,
@@ -70,21 +72,27 @@ def _hull_input(file, preset):
     return read_offsets(file), None
 
 
-def _loaded_hull(file, preset, draft, displacement, kg, trim_deg=None):
+def _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg=None):
     """Offsets and loading: flags first, then the file's [hull] loading. Returns the trim [rad] too
     when ``trim_deg`` is passed (``False`` to leave it out)."""
     offsets, loading = _hull_input(file, preset)
-    return (offsets, *_loading_values(loading, file, draft, displacement, kg, trim_deg))
+    return (offsets, *_loading_values(offsets, loading, file, draft, displacement, kg, density, trim_deg))
 
 
-def _loading_values(loading, source, draft, displacement, kg, trim_deg=None):
+def _loading_values(hull, loading, source, draft, displacement, kg, density, trim_deg=None):
     """(draft, displacement, KG[, trim]) of the flags, the [hull] ``loading`` (None: none) filling
-    those not given; ``trim_deg`` as for :func:`_loaded_hull` (``False``: an even keel is required)."""
+    those not given; ``trim_deg`` as for :func:`_loaded_hull` (``False``: an even keel is required).
+    The flags' KG and displacement are checked against the ``hull`` (the file's were when it was read)."""
+    from shiproll.descriptions.hull import check_loading
+
     if trim_deg is False and loading is not None and loading.trim:
         raise ShiprollInputError(f"{source}: trim_deg: this command works at an even keel, received "
                                  f"{math.degrees(loading.trim):g} deg")
     if trim_deg is not False:
         trim = math.radians(_finite(trim_deg, "--trim-deg")) if trim_deg is not None else (loading.trim if loading else 0.0)
+    check_loading(hull, None if kg is None else _finite(kg, "--kg"),
+                  None if displacement is None else _positive(displacement, "--displacement"), _positive(density, "--density"),
+                  kg_name="--kg", displacement_name="--displacement")
     if loading is not None and draft is None and displacement is None:
         draft, displacement = loading.draft, loading.displacement
     if kg is None:
@@ -92,12 +100,12 @@ def _loading_values(loading, source, draft, displacement, kg, trim_deg=None):
             raise ShiprollInputError("--kg: the height of G above the baseline [m] is needed")
         kg = loading.kg
     if trim_deg is not False:
-        return draft, displacement, _finite(kg, "--kg"), trim
-    return draft, displacement, _finite(kg, "--kg")
+        return draft, displacement, kg, trim
+    return draft, displacement, kg
 
 
 hull_options = [
-    click.argument("file", required=False, type=click.Path(path_type=Path)),
+    click.argument("file", required=False, type=INPUT_FILE),
     preset_option_for(*HULL_PRESET_KINDS, what="instead of FILE (trawler, trawler-tank and trawler-hull bring the default "
                                                "ship's hull with its loading)"),
     click.option("--draft", type=FLOAT, help="Draft [m] (or give --displacement)."),
@@ -127,7 +135,7 @@ def hull_info(file, preset, draft, displacement, kg, density, trim_deg, as_json,
     """
     from shiproll.studies.hull import particulars
 
-    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, trim_deg)
+    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg)
     _positive(density, "--density")
     ds = particulars(offsets, kg, draft, displacement, density, trim)
     _write_out(ds, out)
@@ -156,14 +164,22 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
         raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
     if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
-    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, trim_deg)
+    offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg)
     wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
     ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement,
                   _positive(density, "--density"), free_trim, wave, trim)
+    unbalanced = ds.attrs["unbalanced_heels"]
+    if unbalanced == ds.sizes["heel"]:  # nothing to report: the loading cannot float on this wave at all
+        where = f"on a wave {wave.height:g} m high and {wave.length:g} m long" if wave is not None else "in calm water"
+        raise ShiprollInputError(f"{'--wave-height' if wave is not None else '--angles'}: no balance in sinkage and trim "
+                                 f"{where} at any heel ({ds.attrs['problems'].split('; ')[0]}); the hull would submerge "
+                                 "or leave the water")
+    if unbalanced:
+        warn(f"hull gz: no balance at {unbalanced} of {ds.sizes['heel']} heels (GZ none there): {ds.attrs['problems']}")
     _write_out(ds, out, "gz_curve")
     _emit({"heel_deg": ds["heel"].values.tolist(), "gz": ds["gz"].values.tolist(), "gm": ds.attrs["gm"],
            "angle_of_vanishing_stability": ds.attrs["angle_of_vanishing_stability"], "max_gz": ds.attrs["max_gz"],
-           "heel_at_max_gz": ds.attrs["heel_at_max_gz"], "problems": ds.attrs["problems"],
+           "heel_at_max_gz": ds.attrs["heel_at_max_gz"], "problems": ds.attrs["problems"], "unbalanced_heels": unbalanced,
            "out": str(out) if out else None}, as_json)
 
 
@@ -183,7 +199,14 @@ def _wave_profile(offsets, wave_length, wave_height, crest_x):
     if not hasattr(offsets, "stations"):
         raise ShiprollInputError("waves need the offsets path (the mesh path is calm water only)")
     crest = offsets.stations[0] + offsets.length / 2 if crest_x is None else _finite(crest_x, "--crest-x")
-    return WaveProfile(_positive(wave_length, "--wave-length"), _nonnegative(wave_height, "--wave-height"), crest)
+    return WaveProfile(*_wave(wave_length, wave_height), crest)
+
+
+def _wave(wave_length, wave_height):
+    """(--wave-length, --wave-height) [m] checked: positive, and no steeper than the breaking limit."""
+    length, height = _positive(wave_length, "--wave-length"), _nonnegative(wave_height, "--wave-height")
+    check_breaking(height, length, "--wave-height")
+    return length, height
 
 
 @hull.command("gm-wave")
@@ -204,11 +227,11 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_
     """
     from shiproll.studies.hull import gm_along_wave
 
-    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, density, False)
     _no_trim(trim_deg, "gm-wave")
     with _progress_factory()("GM along the wave") as progress:
-        ds = gm_along_wave(offsets, kg, _positive(wave_length, "--wave-length"), _nonnegative(wave_height, "--wave-height"),
-                           positions, draft, displacement, _positive(density, "--density"), smith, progress=progress)
+        ds = gm_along_wave(offsets, kg, *_wave(wave_length, wave_height), positions, draft, displacement,
+                           _positive(density, "--density"), smith, progress=progress)
     _write_out(ds, out, "gm_along_wave")
     keys = ("gm_calm", "gm_mean", "mean_gm_shift", "gm_max", "gm_min", "delta_gm", "delta_gm_half_range", "delta_gm_definition",
             "problems")
@@ -217,7 +240,7 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_
 
 
 @hull.command("mesh")
-@click.argument("file", required=False, type=click.Path(path_type=Path))
+@click.argument("file", required=False, type=INPUT_FILE)
 @preset_option_for(HULL)
 @click.option("--girth-points", type=int, help="Points per half-section (default 48, or more if a section has more offsets).")
 @click.option("--out", type=click.Path(path_type=Path), required=True, help="The mesh file to write (.stl).")
@@ -247,7 +270,7 @@ def hull_mesh(file, preset, girth_points, out):
               help="Panel the waterplane inside the hull so that the irregular frequencies are removed.")
 @click.option("--cache", "cache_dir", type=click.Path(path_type=Path), help="Cache folder (default $SHIPROLL_CACHE or ~/.cache/shiproll).")
 @click.option("--precomputed", is_flag=True, help="Show the bundled trawler-like ship's values (no BEM run).")
-@click.option("--table", "table_file", type=click.Path(path_type=Path), help="A TOML file with a user's [hydrodynamics] table.")
+@click.option("--table", "table_file", type=INPUT_FILE, help="A TOML file with a user's [hydrodynamics] table.")
 @click.option("--at", "at_frequency", type=FLOAT, help="Print the coefficients interpolated at this frequency [rad/s].")
 @json_option
 @out_option((".nc", ".csv"), "the table (NetCDF: everything; CSV: the radiation coefficients only)")
@@ -279,7 +302,7 @@ def hull_hydrodynamics(file, preset, draft, displacement, kg, density, trim_deg,
     elif precomputed:
         ds = precomputed_trawler()
     else:
-        offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+        offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, density, False)
         _no_trim(trim_deg, "hydrodynamics")
         if not hasattr(offsets, "sections"):
             raise ShiprollInputError("hydrodynamics needs offsets (CSV, [hull] TOML or preset)")
@@ -327,11 +350,12 @@ def hull_coefficients(file, preset, draft, displacement, kg, density, trim_deg, 
         check_out_path(out, "--out", (".toml", ".nc"))
     if plot is not None:
         check_out_path(plot, "--plot", (".png",))
-    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, False)
+    offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, density, False)
     _no_trim(trim_deg, "coefficients")
     if not hasattr(offsets, "sections"):
         raise ShiprollInputError("hull coefficients needs offsets (CSV, [hull] TOML or preset), not a mesh")
     wave_length = offsets.length if wave_length is None else _positive(wave_length, "--wave-length")
+    check_breaking(2 * _nonnegative(max_amplitude, "--max-amplitude"), wave_length, "--max-amplitude", given="amplitude")
     restoring = HydrostaticRestoring(floating_hull(offsets, kg, draft, displacement, _positive(density, "--density")))
     ds = restoring_coefficients(restoring, wave_length, heave_range=_positive(heave_range, "--heave-range"),
                                 roll_range=math.radians(_positive(roll_range_deg, "--roll-range-deg")),

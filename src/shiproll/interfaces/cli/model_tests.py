@@ -5,10 +5,11 @@ from pathlib import Path
 
 import click
 
-from shiproll.errors import ShiprollInputError
+from shiproll.errors import ShiprollInputError, warn
 from shiproll.descriptions.presets import SHIP_TANK, TANK
 from shiproll.interfaces.cli._common import (
     FLOAT,
+    INPUT_FILE,
     _write_out,
     _emit,
     _positive,
@@ -63,7 +64,24 @@ def _read_record(path, columns: dict, angle: str, angle_unit):
         raise ShiprollInputError(f"--angle-unit: {angle_unit} contradicts the header {header!r} of {path} "
                                  f"([{header_unit}]); give --angle-unit {header_unit} or leave it out")
     unit = header_unit or angle_unit or "deg"
+    if header_unit is None and angle_unit is None:
+        _warn_if_radians(out[angle], header, angle, path)
     return out, unit, _ANGLE_SCALES[unit]
+
+
+RADIAN_LIKE_DEGREES = 1.0  # a record that never reaches 1 deg is more likely in radians (57 deg)
+
+
+def _warn_if_radians(angle, header, flag, path):
+    """A record read in degrees by default (no unit in its header, no --angle-unit) whose angles all
+    stay under 1: a test of less than a degree, or a record in radians (up to 57 deg)?"""
+    import numpy as np
+
+    largest = float(np.max(np.abs(angle))) if angle.size else 0.0
+    if 0 < largest < RADIAN_LIKE_DEGREES:
+        warn(f"{path}: column {header!r} ({flag}) is read in degrees (no unit in its header, no --angle-unit) and stays "
+             f"within {largest:.3g} deg; if the record is in radians ({math.degrees(largest):.3g} deg), give --angle-unit "
+             f"rad or write the unit in the header ('{header} [rad]')")
 
 
 _DECAY_ESTIMATES = ("damped_frequency", "natural_frequency", "p1", "p2", "p3", "equivalent_damping_ratio")
@@ -97,7 +115,7 @@ def decay_summary(ds, angle_unit: str) -> dict:
 
 
 @cli.command(short_help="Free-decay analysis of a tank or roll record (Ribeiro e Silva et al. 2011, Fig. 6).")
-@click.argument("file", type=click.Path(path_type=Path))
+@click.argument("file", type=INPUT_FILE)
 @time_column_option
 @click.option("--angle-column",
               help="Header of the angle column (with or without its unit); default 'angle', or the one column named "
@@ -158,17 +176,17 @@ def decay(file, time_column, angle_column, angle_unit, amplitude, cubic, no_ode_
 
 
 @cli.command(short_help="Forced-oscillation analysis: first harmonics, tables, fluid moment.")
-@click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.argument("files", nargs=-1, required=True, type=INPUT_FILE)
 @time_column_option
 @click.option("--motion-column", default="motion", show_default=True,
               help="Header of the imposed-angle column (with or without its unit).")
 @click.option("--moment-column", default="moment", show_default=True,
               help="Header of the moment column [N m] (with or without its unit).")
 @angle_unit_option
-@click.option("--empty", "empty_files", multiple=True, type=click.Path(path_type=Path),
+@click.option("--empty", "empty_files", multiple=True, type=INPUT_FILE,
               help="Empty-tank records (repeatable), matched to FILES by frequency and amplitude.")
 @preset_option_for(TANK, SHIP_TANK, flag="--tank-preset", what="for the frozen-fluid part (with --empty)")
-@click.option("--tank", "tank_file", type=click.Path(path_type=Path), help="Study file with the [tank] (with --empty).")
+@click.option("--tank", "tank_file", type=INPUT_FILE, help="Study file with the [tank] (with --empty).")
 @json_option
 @out_option((".nc", ".csv"), "the table (forced_table)")
 def forced(files, time_column, motion_column, moment_column, angle_unit, empty_files, tank_preset, tank_file, as_json, out):

@@ -1,11 +1,9 @@
 """CLI: one self-contained HTML report of a coupled model file."""
 
-from pathlib import Path
-
 import click
 
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import _emit, _note, _progress_factory, cli, json_option, out_option
+from shiproll.interfaces.cli._common import INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, out_option
 from shiproll.interfaces.cli.coupled import _axis, _model, _resolved, config_argument, model_preset_option
 
 
@@ -23,7 +21,7 @@ SUMMARY_UNITS = {"gm": "m", "displacement": "kg", "mathieu_frequency_ratio": "1"
 @click.option("--method", type=click.Choice(["floquet", "time-domain"]), default="floquet", show_default=True,
               help="How the maps are computed, as in 'shiproll map': floquet (the onset of parametric roll, fast) or "
                    "time-domain (every point run from the initial heel).")
-@click.option("--design", "design_config", type=click.Path(path_type=Path), metavar="DESIGN.toml",
+@click.option("--design", "design_config", type=INPUT_FILE, metavar="DESIGN.toml",
               help="Also run the tank design search of this config (as 'shiproll design' takes; it names its own "
                    "model, normally the same ship) and put its result and trade-off figure in the report's design section.")
 @out_option((".html",), "the report")
@@ -43,14 +41,14 @@ def report_command(config, preset, frequency_ratio, wave_amplitude, method, desi
     from shiproll.interfaces.report import report_summary, write_report
     from shiproll.studies.report import report_study
 
-    if out is None:
-        raise ShiprollInputError("--out: expected the file for the report (.html), received none")
     model, _ = _model(config, preset, None, None, None, None)
     design_spec = None
     if design_config is not None:  # checked before any work
         from shiproll.descriptions.design import load_design_config
 
         design_spec = load_design_config(design_config)
+    if out is None:  # after the inputs: every other argument is checked first
+        raise ShiprollInputError("--out: expected the file for the report (.html), received none")
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
     study = report_study(model, resolved=_resolved(model), ratios=ratios.values, amplitudes=amplitudes.values,

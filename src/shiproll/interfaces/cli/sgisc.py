@@ -5,9 +5,9 @@ from pathlib import Path
 
 import click
 
-from shiproll.descriptions.constants import SEA_WATER_DENSITY
+from shiproll.descriptions.constants import KNOT, SEA_WATER_DENSITY
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import (FLOAT, _emit_dataset, _finite, _positive, _progress_factory, _write_out, cli,
+from shiproll.interfaces.cli._common import (FLOAT, INPUT_FILE, _emit_dataset, _finite, _positive, _progress_factory, _write_out, cli,
                                              json_option, out_option, preset_option_for)
 from shiproll.interfaces.cli.hull import HULL_PRESET_KINDS, _hull_input, _loading_values
 
@@ -16,7 +16,6 @@ SUMMARY = ("delta_gm1", "gm", "ratio", "r_pr", "method", "verdict", "vulnerable"
            "full_load_draft", "d_h", "d_l", "reserve_ratio", "midship_coefficient", "bilge_keel_area", "gm_max", "gm_min")
 SUMMARY_LEVEL2 = ("c1", "c1_upper", "c2", "c2_upper", "r_pr1", "r_pr2", "verdict", "vulnerable", "kg", "gm", "r_pr", "roll_period", "service_speed",
                   "roll_damping_linear", "roll_damping_quadratic", "roll_damping_cubic")
-KNOT = 1852.0 / 3600.0  # m/s
 
 
 @cli.group()
@@ -56,7 +55,7 @@ def _kg_axis(against_kg, plot):
 
 
 @sgisc.command("parametric-roll")
-@click.argument("file", required=False, type=click.Path(path_type=Path))
+@click.argument("file", required=False, type=INPUT_FILE)
 @preset_option_for(*HULL_PRESET_KINDS, what="instead of FILE (trawler, trawler-tank and trawler-hull bring the default "
                                             "ship's hull with its loading)")
 @click.option("--level", type=int, default=1, show_default=True,
@@ -73,7 +72,7 @@ def _kg_axis(against_kg, plot):
 @click.option("--service-speed-kn", type=FLOAT, help="Service speed V_S [kn] (Level 2).")
 @click.option("--roll-damping-ratio", type=FLOAT,
               help="Linear roll damping ratio for Level 2's roll (default: the simplified Ikeda estimate from the hull).")
-@click.option("--constants", "constants_file", type=click.Path(path_type=Path),
+@click.option("--constants", "constants_file", type=INPUT_FILE,
               help="The data file of the criteria's constants (default: shiproll/data/sgisc_parametric_roll.toml; "
                    "export and correct it to use other values).")
 @click.option("--sharp-bilge", is_flag=True, help="The ship has a sharp bilge (R_PR takes its fixed value).")
@@ -128,15 +127,15 @@ def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge
     offsets, loading = _offsets_and_loading(file, preset)
     if not hasattr(offsets, "sections"):
         raise ShiprollInputError("sgisc parametric-roll needs offsets (CSV, [hull] TOML or preset), not a mesh")
-    draft, displacement, kg = _loading_values(loading, file or preset, draft, displacement, kg, False)
+    draft, displacement, kg = _loading_values(offsets, loading, file or preset, draft, displacement, kg, density, False)
     if midship_coefficient is not None:
         _finite(midship_coefficient, "--midship-coefficient")
+    kgs = _kg_axis(against_kg, plot)
     with _progress_factory()("GM along the wave") as progress:
         ds = parametric_roll_level1(offsets, _finite(kg, "--kg"), draft, displacement, _positive(density, "--density"),
                                     _finite(bilge_keel_area, "--bilge-keel-area"), sharp_bilge, midship_coefficient,
                                     full_load_draft, route, constants, progress=progress)
     extra = {"out": str(out) if out else None}
-    kgs = _kg_axis(against_kg, plot)
     if kgs is None:
         _write_out(ds, out)
     else:
@@ -158,7 +157,9 @@ def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel
     """``--level 2``: the ship (hull, loading and roll inertia) from a study file or preset."""
     from dataclasses import replace
 
+    from shiproll.descriptions._checks import ship_speed
     from shiproll.descriptions.files import HullShip, load_study, read_toml
+    from shiproll.descriptions.hull import check_loading
     from shiproll.descriptions.presets import preset_path
     from shiproll.descriptions.sgisc import load_parametric_roll_level2_constants
     from shiproll.studies.sgisc_level2 import level2_tables, level2_verdict
@@ -166,6 +167,7 @@ def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel
     if service_speed_kn is None:
         raise ShiprollInputError("--service-speed-kn: Level 2 needs the service speed V_S [kn]")
     service_speed = _positive(service_speed_kn, "--service-speed-kn") * KNOT
+    ship_speed(service_speed, "--service-speed-kn", unit="kn")
     if roll_damping_ratio is not None and not (math.isfinite(roll_damping_ratio) and 0 < roll_damping_ratio < 1):
         raise ShiprollInputError(f"--roll-damping-ratio: expected 0 < zeta < 1, received {roll_damping_ratio!r}")
     if (file is None) == (preset is None):
@@ -177,19 +179,22 @@ def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel
         raise ShiprollInputError(f"{file or preset}: Level 2 needs the roll inertia: expected a study file (or preset) "
                                  "whose [ship] names its hull")
     loading = ship.loading
+    check_loading(loading.offsets, None if kg is None else _finite(kg, "--kg"),
+                  None if displacement is None else _positive(displacement, "--displacement"), loading.density,
+                  kg_name="--kg", displacement_name="--displacement")
     if draft is not None or displacement is not None:
         loading = replace(loading, draft=draft, displacement=displacement)
     if kg is not None:
         loading = replace(loading, kg=_finite(kg, "--kg"))
     ship = replace(ship, loading=loading)
     level2_constants = load_parametric_roll_level2_constants(constants_file)
+    kgs = _kg_axis(against_kg, plot)
     with _progress_factory()("GM and GZ on the waves") as progress:
         tables = level2_tables(ship, level2_constants, progress)
     options = dict(bilge_keel_length=bilge_keel_length, bilge_keel_breadth=bilge_keel_breadth, sharp_bilge=sharp_bilge,
                    damping_ratio=roll_damping_ratio, constants=level2_constants)
     ds = level2_verdict(ship, tables, service_speed, level1_constants=constants, **options)
     extra = {"out": str(out) if out else None}
-    kgs = _kg_axis(against_kg, plot)
     if kgs is None:
         _write_out(ds, out)
     else:

@@ -5,13 +5,11 @@ from pathlib import Path
 import click
 
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import _emit, _note, _progress_factory, cli, json_option
+from shiproll.interfaces.cli._common import INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, output_check
 
 
-def _check_store_path(ctx, param, value):
+def _check_store_path(value):
     """--out checked when parsed, before any work: a .zarr path in a folder that exists."""
-    if value is None or ctx.resilient_parsing:
-        return value
     if not value.parent.is_dir():
         raise ShiprollInputError(f"--out: the folder {str(value.parent)!r} does not exist (create it first), "
                                  f"received {str(value)!r}")
@@ -21,8 +19,8 @@ def _check_store_path(ctx, param, value):
 
 
 @cli.command("sweep")
-@click.argument("config", type=click.Path(path_type=Path))
-@click.option("--out", type=click.Path(path_type=Path), required=True, metavar="STORE.zarr", callback=_check_store_path,
+@click.argument("config", type=INPUT_FILE)
+@click.option("--out", type=click.Path(path_type=Path), required=True, metavar="STORE.zarr", callback=output_check(_check_store_path),
               help="The Zarr store (a folder) to write; with --resume, the one to complete.")
 @click.option("--workers", type=int, metavar="N",
               help="Run on a Dask LocalCluster of N worker processes (extra 'distributed'); default this process.")
