@@ -320,3 +320,14 @@ def test_the_frequency_ratio_message_quotes_ratios_as_ratios(capsys):
     lo, hi = (float(v) for v in err.split("give w_e / w4 within ")[1].split(" [-]")[0].split(" to "))
     table = err.split("hydrodynamic table's ")[1].split(" rad/s")[0].split(" to ")
     assert lo * w4 == pytest.approx(float(table[0]), rel=2e-3) and hi * w4 == pytest.approx(float(table[1]), rel=2e-3)
+
+
+def test_a_forced_record_in_radians_warns_once_however_often_it_is_read(capsys, tmp_path):
+    t = np.linspace(0.0, 60.0, 3001)
+    path = tmp_path / "forced.csv"
+    np.savetxt(path, np.column_stack([t, 0.1 * np.sin(t), 1e4 * np.sin(t + 0.3)]), delimiter=",",
+               header="time,motion,moment", comments="")
+    code, out, err = run(capsys, "forced", path, path, "--json")
+    assert code == 0 and len(json.loads(out)["records"]) == 2
+    said = [w for w in warnings_of(err) if "read in degrees" in w]
+    assert len(said) == 1 and "'motion' (--motion-column)" in said[0] and "5.73 deg" in said[0], err

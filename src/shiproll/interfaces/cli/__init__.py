@@ -18,8 +18,18 @@ from shiproll.interfaces.cli._common import cli
 __all__ = ["cli", "main"]
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None):
-    click.echo(f"shiproll: warning: {message}", err=True)
+def _one_line_warnings():
+    """A ``warnings.showwarning`` that prints each warning as one line on stderr, once per run (a
+    file read again for every task of a sweep says its slip once)."""
+    said = set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        text = f"shiproll: warning: {message}"
+        if text not in said:
+            said.add(text)
+            click.echo(text, err=True)
+
+    return show
 
 
 class _OneLineLog(logging.Handler):
@@ -42,7 +52,7 @@ def main(argv=None):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("always", ShiprollWarning)
-            warnings.showwarning = _one_line_warning
+            warnings.showwarning = _one_line_warnings()
             return _main(argv)
     finally:
         if handler is not None:
