@@ -299,18 +299,33 @@ def test_gz_on_a_wave_counts_the_heels_without_balance(capsys, monkeypatch):
     one_line_error(*run(capsys, *args, "--json"), "--wave-height", "no balance", "at any heel")
 
 
-def test_a_hull_file_in_tonnes_says_so_before_the_wave(capsys, tmp_path):
-    """50 t written as 50: the loading is named first (a warning naming the key and the slip), and the
-    wave it then cannot ride says the loading is light, not only that the wave is too steep."""
+def test_a_hull_file_in_tonnes_says_so_before_the_wave(capsys, tmp_path, monkeypatch):
+    """50 t written as 50: the loading is named first (a warning naming the key and the slip), and a
+    wave that such a loading cannot ride says the loading is light, not only that the wave is too steep."""
+    import shiproll.studies.ship as ship_study
+
     hull = tmp_path / "tonnes.toml"
     hull.write_text('[hull]\npreset = "trawler"\ndisplacement = 50.0\nkg = 2.7178\n')
+    code, out, err = run(capsys, "mathieu", "params", "--preset", "trawler", "--hull", hull, "--json")
+    said = [w for w in warnings_of(err) if "displacement: 50 kg" in w]
+    assert code == 0 and json.loads(out) and len(said) == 1 and "[hull]" in said[0]
+    assert "tonnes given where kg are meant (50000 kg)" in said[0]
+    real = ship_study.gm_along_wave
+
+    def no_balance(*args, **kwargs):  # a crest position without a balance in heave and pitch
+        ds = real(*args, **kwargs)
+        ds.attrs["problems"] = "no balance in heave and pitch with the crest at 16.62 m (the wave is too steep)"
+        return ds
+
+    monkeypatch.setattr(ship_study, "gm_along_wave", no_balance)
     code, out, err = run(capsys, "mathieu", "params", "--preset", "trawler", "--hull", hull)
     lines = err.splitlines()
     assert code == 2 and out == "" and "Traceback" not in err
     first = next(i for i, line in enumerate(lines) if "displacement: 50 kg" in line)
-    assert "tonnes given where kg are meant (50000 kg)" in lines[first] and lines[first].startswith("shiproll: warning")
-    assert lines[-1].startswith("shiproll: error") and first < len(lines) - 1
-    assert "the loading is light" in lines[-1] and "[hull] displacement" in lines[-1]
+    assert lines[first].startswith("shiproll: warning") and lines[-1].startswith("shiproll: error") and first < len(lines) - 1
+    assert "the loading is light (50 kg" in lines[-1] and "[hull] displacement" in lines[-1]
+    code, out, err = run(capsys, "mathieu", "params", "--preset", "trawler")  # a loading that is not light
+    assert code == 2 and "give a smaller amplitude" in err and "light" not in err
 
 
 def test_the_frequency_ratio_message_quotes_ratios_as_ratios(capsys):
