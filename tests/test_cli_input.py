@@ -279,6 +279,25 @@ def test_a_wave_beyond_the_breaking_limit_is_an_error(capsys, tmp_path):
     one_line_error(*run(capsys, "mathieu", "params", study(tmp_path, text)), "[waves]: amplitude", "at most 1.5 m")
 
 
+def test_a_coupled_map_over_a_wave_beyond_the_breaking_limit_is_an_error(capsys):
+    """The map's wave at w_e / w4 = 3.8 in head seas at Fn 0.30 (w_e = w + w^2 U / g) is 18.6 m long:
+    an amplitude of 1.8 m (H / lambda = 0.19) cannot be a regular wave, 1.2 m (0.13) can."""
+    from shiproll.descriptions.coupled import load_model_file
+    from shiproll.studies.coupled import resolve_model
+
+    model = resolve_model(load_model_file(preset_path("trawler").with_name("trawler_model.toml")))
+    we, speed = 3.8 * model.natural_frequency, 0.30 * math.sqrt(GRAVITY * model.length)
+    omega = (-1.0 + math.sqrt(1.0 + 4.0 * speed * we / GRAVITY)) / (2.0 * speed / GRAVITY)
+    length = 2.0 * math.pi * GRAVITY / omega**2
+    assert 2 * 1.2 / length < 1 / 7 < 2 * 1.8 / length
+    code, out, err = run(capsys, "map", "--preset", "trawler", "--frequency-ratio", "3.7:3.8:2", "--wave-amplitude",
+                         "1.2:1.8:2", "--json")
+    one_line_error(code, out, err, "wave_amplitude", "breaking limit", f"{length:.4g} m wave")
+    code, out, err = run(capsys, "map", "--preset", "trawler", "--frequency-ratio", "3.7:3.8:2", "--wave-amplitude",
+                         "0.6:1.2:2", "--json", "--method", "floquet")
+    assert code == 0, err
+
+
 def test_gz_on_a_wave_counts_the_heels_without_balance(capsys, monkeypatch):
     import shiproll.studies.hull as hull_study
 

@@ -17,6 +17,7 @@ from scipy.optimize import brentq, root
 
 from shiproll.descriptions.constants import SEA_WATER_DENSITY
 from shiproll.descriptions.hull import HullOffsets
+from shiproll.descriptions.waves import BREAKING_STEEPNESS  # noqa: F401  (balances are promised up to it; tests read it here)
 from shiproll.errors import ShiprollInputError
 
 
@@ -235,7 +236,7 @@ def water_levels(geom, d, wave):
 MAX_WAVE_TRIM = math.radians(45.0)  # a balance trimmed further is a spurious root (the ship on its end), not the ship afloat
 BALANCE_TOLERANCE = 1e-10  # |V / V_0 - 1| and |longitudinal lever| / L at which a sinkage-trim balance holds
 TRIM_SCAN_STEP = math.radians(1.0)  # the bracketed search's step in trim from its start to a sign change
-BREAKING_STEEPNESS = 1.0 / 7.0  # H / lambda of the steepest regular wave (Michell): balances are promised up to it
+
 
 
 def _level_for_volume(geom, volume, heel, trim, x_ref, wave, start):

@@ -23,6 +23,7 @@ from shiproll.descriptions.constants import GRAVITY
 from shiproll.descriptions.coupled import HULL_KINDS, TANK_KINDS, HullModelShip, MathieuRoll, ModelFile, TankPlacement
 from shiproll.descriptions.hydrodynamics import RadiationTable
 from shiproll.descriptions.ship import RollShip
+from shiproll.descriptions.waves import BREAKING_STEEPNESS
 from shiproll.errors import ShiprollInputError, warn
 from shiproll.models import coupled as kernel
 from shiproll.models.coupled_tank import tank_parameters
@@ -242,6 +243,12 @@ def parameter_columns(model: CoupledModel, frequency_ratio, amplitude, froude_nu
     amp = np.ravel(np.broadcast_to(np.asarray(amplitude, float), np.shape(frequency_ratio)))
     we = ratio * model.natural_frequency
     omega, wave_length = wave_for_encounter(we, froude_number, heading, model.length)
+    steep = np.flatnonzero(2.0 * amp > BREAKING_STEEPNESS * wave_length)
+    if steep.size:  # no regular wave is steeper: an impossible point of the grid, not a map outcome
+        i = steep[np.argmax(2.0 * amp[steep] / wave_length[steep])]
+        raise ShiprollInputError(f"wave_amplitude: A_w = {amp[i]:.4g} m on the {wave_length[i]:.4g} m wave met at w_e / w4 = "
+                                 f"{ratio[i]:.4g} is a wave steeper than the breaking limit H / lambda = 1/7 (H = "
+                                 f"{2 * amp[i]:.4g} m): lower the amplitudes or the frequency ratios")
     p = np.zeros((kernel.N_PARAMETERS, ratio.size))
     p[kernel.P_OMEGA], p[kernel.P_AMPLITUDE] = we, amp
     p[kernel.P_WAVENUMBER] = 2 * math.pi / wave_length
