@@ -73,19 +73,66 @@ STUDY_ARGS = {
 }
 
 
-def test_out_checked_before_the_study_runs_for_every_command(capsys, tmp_path):
+# the rest of the commands that write a result, with every input right (files written by the test)
+MORE_ARGS = {
+    "demo": ["--quick"],
+    "simulate": ["--preset", "trawler", "--duration", "5"],
+    "map": ["--preset", "trawler", "--frequency-ratio", "2:2.4:2", "--wave-amplitude", "0.2:0.6:2"],
+    "report": ["--preset", "trawler"],
+    "study neves2007": ["--preset", "trawler", "--quick"],
+    "hull mesh": ["--preset", "trawler-hull"],
+    "hull coefficients": ["--preset", "trawler-hull"],
+    "hull damping": ["--preset", "trawler"],
+    "sgisc parametric-roll": ["--preset", "trawler-hull"],
+    "design": ["{design}"],
+    "sweep": ["{sweep}"],
+    "decay": ["{decay}"],
+    "forced": ["{forced}"],
+}
+
+
+def test_out_checked_before_the_study_runs_for_every_command(capsys, tmp_path, monkeypatch):
+    """With every input right, a wrong output path is the one error, and no study has run: the
+    studies that take long are replaced by ones that fail the test if they are reached."""
+    import importlib
+    import pkgutil
+
+    import shiproll.interfaces
+    import shiproll.studies
+    import shiproll.studies.coupled as coupled
+    import shiproll.studies.design as design
+    import shiproll.studies.sweep as sweep
+
+    # every module imported before the patch: one imported under it would keep the stand-in for good
+    for package in (shiproll.studies, shiproll.interfaces):
+        for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
+            if not info.name.endswith("__main__"):  # running the CLI is not importing it
+                importlib.import_module(info.name)
+
+    def reached(*args, **kwargs):
+        raise AssertionError("the study ran before --out was checked")
+
+    for module, name in ((coupled, "resolve_model"), (sweep, "run_sweep"), (design, "design_search"),
+                         (sweep, "shared_hydrodynamics")):
+        monkeypatch.setattr(module, name, reached)
+    files = {"design": preset_path("trawler").with_name("trawler_design.toml"), "sweep": tmp_path / "sweep.toml",
+             "decay": tmp_path / "decay.csv", "forced": tmp_path / "forced.csv"}
+    files["sweep"].write_text('preset = "trawler"\n[sweep]\n"tank.tuning" = [0.9, 1.0]\n')
+    t = np.linspace(0.0, 60.0, 601)
+    files["decay"].write_text("time,angle\n" + "\n".join(f"{a},{5 * np.exp(-0.05 * a) * np.cos(a):.6f}" for a in t))
+    files["forced"].write_text("time,motion,moment\n" + "\n".join(f"{a},{5 * np.sin(a):.6f},{2 * np.sin(a + 0.3):.6f}" for a in t))
     missing = tmp_path / "no" / "such"
     for name in commands():
         if name in NO_OUT:
             continue
         words = name.split()
-        args = STUDY_ARGS.get(name) or []
-        if name in ("decay", "forced", "design", "sweep"):  # a file that is not read: the --out error comes first
-            args = [tmp_path / "not-read.csv"]
-            args[0].write_text("time,angle\n")
+        args = [str(a).format(**files) for a in STUDY_ARGS.get(name) or MORE_ARGS[name]]
         suffix = OTHER_OUT.get(name, ".nc")
         target = missing / f"x{suffix}" if suffix else missing
-        one_line_error(*run(capsys, *words, *args, "--out", target), "--out", "does not exist")
+        code, out, err = run(capsys, *words, *args, "--out", target)
+        last = err.strip().splitlines()[-1]  # after any warning on the inputs
+        assert code == 2 and out == "" and "Traceback" not in err, (name, err)
+        assert last.startswith("shiproll: error: --out") and "does not exist" in last, (name, err)
     # a folder where a file is expected, a file where a folder is expected
     (tmp_path / "x.nc").mkdir()
     one_line_error(*run(capsys, "mathieu", "threshold", "--frequency-ratio", "2", "--out", tmp_path / "x.nc"),

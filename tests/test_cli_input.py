@@ -365,3 +365,58 @@ def test_a_forced_record_in_radians_warns_once_however_often_it_is_read(capsys, 
     assert code == 0 and len(json.loads(out)["records"]) == 2
     said = [w for w in warnings_of(err) if "read in degrees" in w]
     assert len(said) == 1 and "'motion' (--motion-column)" in said[0] and "5.73 deg" in said[0], err
+
+
+# every command checks its inputs (a FILE's contents, flags it checks itself) before its output path
+BAD_INPUT = {
+    "map": (["--preset", "trawler", "--frequency-ratio", "3:2:5"], "--frequency-ratio"),
+    "simulate": (["--preset", "trawler", "--duration", "-1"], "--duration"),
+    "report": (["--preset", "trawler", "--wave-amplitude", "1:0:5"], "--wave-amplitude"),
+    "mathieu chart": (["--damping-ratio", "-1"], "--damping-ratio"),
+    "mathieu threshold": (["--frequency-ratio", "-2"], "--frequency-ratio"),
+    "mathieu intervals": (["--h", "0.3", "--min", "2", "--max", "1"], "--max"),
+    "roll simulate": (["--preset", "trawler", "--duration", "-5"], "--duration"),
+    "tank response": (["--preset", "omae2011", "--frequencies", "2:1:0"], "--frequencies"),
+    "tank tuning": (["--preset", "trawler-tank", "--tuning", "1:2"], "--tuning"),
+    "tank rao": (["--preset", "trawler-tank", "--frequencies", "x"], "--frequencies"),
+    "hull info": (["--preset", "box", "--draft", "1.5", "--kg", "2", "--density", "-1"], "--density"),
+    "hull gz": (["--preset", "box", "--draft", "1.5", "--kg", "2", "--angles", "5:1:1"], "--angles"),
+    "hull gm-wave": (["--preset", "box", "--draft", "1.5", "--kg", "2", "--wave-length", "20", "--wave-height", "-1"],
+                     "--wave-height"),
+    "hull hydrodynamics": (["--preset", "trawler-hull", "--panel-size", "-1"], "--panel-size"),
+    "hull coefficients": (["--preset", "trawler-hull", "--heave-range", "-1"], "--heave-range"),
+    "hull damping": (["--preset", "trawler", "--frequency", "-1"], "--frequency"),
+    "hull mesh": (["--preset", "trawler-hull", "--girth-points", "-3"], "--girth-points"),
+    "damping ikeda": (["--length", "-21", "--breadth", "6.2", "--draft", "2.15", "--block-coefficient", "0.6",
+                       "--midship-coefficient", "0.95", "--og", "-0.5", "--roll-amplitude-deg", "10", "--frequency", "0.86"],
+                      "--length"),
+    "sgisc parametric-roll": (["--preset", "trawler-hull", "--against-kg", "3:2:1"], "--against-kg"),
+    "mathieu params": (["--preset", "trawler", "--hull", "{bad_toml}"], "bad.toml"),
+    "linear": (["{bad_toml}"], "bad.toml"),
+    "tank info": (["{bad_toml}"], "bad.toml"),
+    "roll steady": (["{bad_toml}"], "bad.toml"),
+    "decay": (["{bad_csv}"], "bad.csv"),
+    "forced": (["{bad_csv}"], "bad.csv"),
+    "sweep": (["{bad_toml}"], "bad.toml"),
+    "design": (["{bad_toml}"], "bad.toml"),
+    "study neves2007": (["--preset", "trawler", "--frequency-ratio", "3:2:5"], "--frequency-ratio"),
+}
+
+
+def test_every_command_checks_its_inputs_before_its_output_path(capsys, tmp_path):
+    """A wrong input that only the command itself can see (a file's contents, a range, a sign) is
+    reported before a wrong --out, for every command that writes a result (the README's promise)."""
+    from test_cli_conventions import NO_OUT, OTHER_OUT, commands
+
+    bad_toml, bad_csv = tmp_path / "bad.toml", tmp_path / "bad.csv"
+    bad_toml.write_text('[ship]\nno_such_key = 1.0\n')
+    bad_csv.write_text("time,angle,motion,moment\n0,1,1,1\n1,x,1,1\n")
+    every = {name for name in commands() if name not in NO_OUT and name not in ("demo", "validate")}
+    assert every == set(BAD_INPUT)  # a new command needs its case here
+    for name, (args, words) in BAD_INPUT.items():
+        args = [a.format(bad_toml=bad_toml, bad_csv=bad_csv) for a in args]
+        suffix = OTHER_OUT.get(name, ".nc")
+        out = tmp_path / "no" / "such" / (f"x{suffix}" if suffix else "dir")
+        code, stdout, err = run(capsys, *name.split(), *args, "--out", out)
+        assert words in err, (name, err)
+        one_line_error(code, stdout, err, words)

@@ -382,12 +382,8 @@ def _dask(config, workers, scheduler, connect_timeout, numba_threads, retries):
             cluster.close()
 
 
-@contextmanager
-def task_executor(config: SweepConfig, workers: int | None = None, scheduler: str | None = None,
-                  connect_timeout: float = CONNECT_TIMEOUT, numba_threads: int | None = None, retries: int = RETRIES):
-    """Where the tasks of ``config`` run (arguments as :func:`run_sweep`'s): yields ``run(tasks)``, an
-    iterator of (task number, map, seconds) as tasks complete, in this process or on one Dask
-    cluster kept for every ``run`` inside the ``with`` (a design search asks for several batches)."""
+def check_executor_arguments(workers: int | None, scheduler: str | None, connect_timeout: float) -> None:
+    """The one-line errors of --workers, --scheduler and --connect-timeout (before any work)."""
     if workers is not None and scheduler is not None:
         raise ShiprollInputError(f"--workers and --scheduler: give one, received both ({workers}, {scheduler!r})")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
@@ -396,6 +392,15 @@ def task_executor(config: SweepConfig, workers: int | None = None, scheduler: st
         check_scheduler_address(scheduler)
     if not 0 < connect_timeout <= 30:
         raise ShiprollInputError(f"--connect-timeout: expected 0 < seconds <= 30, received {connect_timeout!r}")
+
+
+@contextmanager
+def task_executor(config: SweepConfig, workers: int | None = None, scheduler: str | None = None,
+                  connect_timeout: float = CONNECT_TIMEOUT, numba_threads: int | None = None, retries: int = RETRIES):
+    """Where the tasks of ``config`` run (arguments as :func:`run_sweep`'s): yields ``run(tasks)``, an
+    iterator of (task number, map, seconds) as tasks complete, in this process or on one Dask
+    cluster kept for every ``run`` inside the ``with`` (a design search asks for several batches)."""
+    check_executor_arguments(workers, scheduler, connect_timeout)
     if workers is None and scheduler is None:
         yield lambda tasks: _in_process(config, tasks)
         return

@@ -18,6 +18,7 @@ FLOAT = click.FLOAT
 
 def write_result(ds, path, figure_name=None):
     """Write by suffix; ``figure_name`` names the drawing in ``shiproll.interfaces.figures``."""
+    outputs_ready()
     from shiproll.interfaces import figures
     from shiproll.interfaces.output import write_result as write
 
@@ -122,8 +123,8 @@ _OUTPUT_ERRORS = "shiproll.output_errors"
 
 def output_check(check):
     """A click callback for an output path (--out, --plot) from ``check(value) -> value``: its error
-    is kept until every other argument has been parsed (:class:`ShiprollCommand`), so that a
-    mistyped FILE or flag is reported before any complaint about where the result goes."""
+    is held until the command has checked its other inputs (:func:`outputs_ready`), so that a
+    mistyped FILE, key or flag is reported before any complaint about where the result goes."""
 
     def callback(ctx, param, value):
         if value is None or ctx.resilient_parsing:
@@ -137,16 +138,25 @@ def output_check(check):
     return callback
 
 
-class ShiprollCommand(click.Command):
-    """A command that raises the first output-path error (:func:`output_check`) once all its
-    arguments are parsed, before the command runs."""
+def outputs_ready() -> None:
+    """Raise the first output-path error that :func:`output_check` holds. A command calls it once its
+    inputs (FILE and its contents, flags) are checked and just before its study runs: the inputs are
+    reported first, a bad output path still before any work. Writing a result, and starting a progress
+    report, call it too, so a command cannot write (or work long) past a bad path."""
+    ctx = click.get_current_context(silent=True)
+    errors = ctx.meta.pop(_OUTPUT_ERRORS, None) if ctx is not None else None
+    if errors:
+        raise errors[0]
 
-    def parse_args(self, ctx, args):
-        rest = super().parse_args(ctx, args)
-        errors = ctx.meta.pop(_OUTPUT_ERRORS, None)
-        if errors and not ctx.resilient_parsing:
-            raise errors[0]
-        return rest
+
+class ShiprollCommand(click.Command):
+    """A command whose output-path errors (:func:`output_check`) wait for :func:`outputs_ready`; one
+    that never reaches it (it wrote nothing) still reports them when it ends."""
+
+    def invoke(self, ctx):
+        result = super().invoke(ctx)
+        outputs_ready()
+        return result
 
 
 class ShiprollGroup(click.Group):
@@ -235,6 +245,7 @@ def _progress_factory():
 
     class _Bar:
         def __init__(self, label="working"):
+            outputs_ready()  # long work starts here: not past a bad output path
             self.label, self.bar, self.done, self.reported = label, None, 0, -1
 
         def __enter__(self):

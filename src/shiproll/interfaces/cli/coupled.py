@@ -18,6 +18,7 @@ from shiproll.interfaces.cli._common import (
     cli,
     json_option,
     out_option,
+    outputs_ready,
     output_check,
     preset_option_for,
 )
@@ -200,6 +201,7 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
     ratio = _number(frequency_ratio, "--frequency-ratio", gt=0) or model.encounter.frequency_ratio
     amplitude = _number(wave_amplitude, "--wave-amplitude", ge=0)
     amplitude = model.encounter.amplitude if amplitude is None else amplitude
+    outputs_ready()
     ds = simulate(_resolved(model), ratio, amplitude, model.encounter.froude_number, model.encounter.heading,
                   run=model.run, integrator=integrator)
     ds.attrs.update(tank_design(model, room))
@@ -256,6 +258,7 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring)
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
+    outputs_ready()
     resolved = _resolved(model)
     with _progress_factory()("stability map") as progress:
         ds = stability_map(resolved, ratios.values, amplitudes.values, model.encounter.froude_number,
@@ -319,6 +322,7 @@ def study_neves2007(config, preset, tank, frequency_ratio, wave_amplitude, quick
     grid = QUICK_GRID if quick else FULL_GRID
     ratios = _axis(frequency_ratio or grid[0], "--frequency-ratio", None, gt=0)
     amplitudes = _axis(wave_amplitude or grid[1], "--wave-amplitude", None, ge=0)
+    outputs_ready()
     folder = make_out_dir(out_dir, "--out")
     resolved = _resolved(model)
     with _progress_factory()("Neves et al. (2007) Figs. 7-11 maps") as progress:

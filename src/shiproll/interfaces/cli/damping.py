@@ -21,6 +21,7 @@ from shiproll.interfaces.cli._common import (
     cli,
     json_option,
     out_option,
+    outputs_ready,
     preset_option_for,
 )
 from shiproll.interfaces.cli.hull import hull
@@ -74,6 +75,7 @@ def damping_ikeda(length, breadth, draft, block_coefficient, midship_coefficient
     _finite(og, "--og")
     _nonnegative(bilge_keel_length, "--bilge-keel-length")
     _nonnegative(bilge_keel_breadth, "--bilge-keel-breadth")
+    outputs_ready()
     ds = ikeda_point(length, breadth, draft, block_coefficient, midship_coefficient, og,
                      math.radians(roll_amplitude_deg), frequency, bilge_keel_length, bilge_keel_breadth, density)
     _write_out(ds, out)
@@ -107,8 +109,6 @@ def hull_damping(file, preset, amplitudes_deg, frequency, bilge_keel_length, bil
     from shiproll.interfaces.output import check_out_path
     from shiproll.studies.damping import damping_against_amplitude
 
-    if plot is not None:
-        check_out_path(plot, "--plot", (".png",))
     if (file is None) == (preset is None):
         raise ShiprollInputError(f"give exactly one of FILE or --preset, received {'both' if file else 'neither'}")
     source = file if file is not None else preset_path(preset)
@@ -119,8 +119,11 @@ def hull_damping(file, preset, amplitudes_deg, frequency, bilge_keel_length, bil
     amplitudes = _amplitudes_deg(amplitudes_deg)
     _nonnegative(bilge_keel_length, "--bilge-keel-length")
     _nonnegative(bilge_keel_breadth, "--bilge-keel-breadth")
-    ds = damping_against_amplitude(ship, amplitudes, _positive(frequency, "--frequency"), bilge_keel_length,
-                                   bilge_keel_breadth)
+    _positive(frequency, "--frequency")
+    outputs_ready()
+    if plot is not None:
+        check_out_path(plot, "--plot", (".png",))
+    ds = damping_against_amplitude(ship, amplitudes, frequency, bilge_keel_length, bilge_keel_breadth)
     _write_out(ds, out, "damping_against_amplitude")
     if plot is not None:
         from shiproll.interfaces.cli._common import write_result

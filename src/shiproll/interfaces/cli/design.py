@@ -2,7 +2,8 @@
 
 import click
 
-from shiproll.interfaces.cli._common import INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, out_option
+from shiproll.interfaces.cli._common import (INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, out_option,
+                                             outputs_ready)
 from shiproll.interfaces.cli.coupled import _plot_option
 
 
@@ -63,9 +64,11 @@ def design_command(config, workers, scheduler, connect_timeout, out, plot, as_js
     from shiproll.interfaces import figures
     from shiproll.interfaces.output import write_result
     from shiproll.studies.design import design_search, design_summary
-    from shiproll.studies.sweep import shared_hydrodynamics
+    from shiproll.studies.sweep import check_executor_arguments, shared_hydrodynamics
 
     spec = load_design_config(config)
+    check_executor_arguments(workers, scheduler, connect_timeout)
+    outputs_ready()
     shared_hydrodynamics(spec.sweep, progress=_progress_factory(), notify=_note)
     ds = design_search(spec, workers=workers, scheduler=scheduler, progress=_progress_factory(),
                        connect_timeout=connect_timeout)

@@ -18,6 +18,7 @@ from shiproll.interfaces.cli._common import (
     preset_option_for,
     json_option,
     out_option,
+    outputs_ready,
     cli,
     _progress_factory,
 )
@@ -103,8 +104,9 @@ def linear(file, preset, as_json, out):
     """
     from shiproll.studies.linear_stability import linear_stability
 
-    study = _study_file(file, preset)
-    ds = linear_stability(study.require("linear"))
+    system = _study_file(file, preset).require("linear")
+    outputs_ready()
+    ds = linear_stability(system)
     _write_out(ds, out)
     keys = ("stable_eigenvalues", "stable_routh_hurwitz", "neutral_dofs", "directional_eq4", "stable_directional_eq4",
             "roll_K_phi_eq5", "stable_roll_eq5", "combined_eq6", "stable_combined_eq6")

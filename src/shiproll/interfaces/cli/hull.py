@@ -27,6 +27,7 @@ from shiproll.interfaces.cli._common import (
     _frequencies,
     json_option,
     out_option,
+    outputs_ready,
     preset_option_for,
     cli,
 )
@@ -137,6 +138,7 @@ def hull_info(file, preset, draft, displacement, kg, density, trim_deg, as_json,
 
     offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg)
     _positive(density, "--density")
+    outputs_ready()
     ds = particulars(offsets, kg, draft, displacement, density, trim)
     _write_out(ds, out)
     _emit_dataset(ds, as_json)
@@ -166,8 +168,10 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
     offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg)
     wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
-    ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement,
-                  _positive(density, "--density"), free_trim, wave, trim)
+    _positive(density, "--density")
+    outputs_ready()
+    ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement, density, free_trim, wave,
+                  trim)
     unbalanced = ds.attrs["unbalanced_heels"]
     if unbalanced == ds.sizes["heel"]:  # nothing to report: the loading cannot float on this wave at all
         where = f"on a wave {wave.height:g} m high and {wave.length:g} m long" if wave is not None else "in calm water"
@@ -229,9 +233,10 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_
 
     offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, density, False)
     _no_trim(trim_deg, "gm-wave")
+    wave = _wave(wave_length, wave_height)
+    _positive(density, "--density")
     with _progress_factory()("GM along the wave") as progress:
-        ds = gm_along_wave(offsets, kg, *_wave(wave_length, wave_height), positions, draft, displacement,
-                           _positive(density, "--density"), smith, progress=progress)
+        ds = gm_along_wave(offsets, kg, *wave, positions, draft, displacement, density, smith, progress=progress)
     _write_out(ds, out, "gm_along_wave")
     keys = ("gm_calm", "gm_mean", "mean_gm_shift", "gm_max", "gm_min", "delta_gm", "delta_gm_half_range", "delta_gm_definition",
             "problems")
@@ -250,11 +255,15 @@ def hull_mesh(file, preset, girth_points, out):
     from shiproll.interfaces.output import check_out_path
     from shiproll.models.mesh_hydrostatics import MeshGeometry
 
-    check_out_path(out, "--out", (".stl",))
     offsets, _ = _hull_input(file, preset)
     if not hasattr(offsets, "sections"):
         raise ShiprollInputError("hull mesh needs offsets (CSV, [hull] TOML or preset), not a mesh")
-    geom = MeshGeometry(*mesh_from_offsets(offsets, girth_points), name=offsets.name)
+    try:
+        surface = mesh_from_offsets(offsets, girth_points)
+    except ShiprollInputError as exc:
+        raise ShiprollInputError(f"--girth-points: {exc}") from None
+    check_out_path(out, "--out", (".stl",))
+    geom = MeshGeometry(*surface, name=offsets.name)
     try:
         geom.mesh.export(out)
     except OSError as exc:
@@ -306,9 +315,11 @@ def hull_hydrodynamics(file, preset, draft, displacement, kg, density, trim_deg,
         _no_trim(trim_deg, "hydrodynamics")
         if not hasattr(offsets, "sections"):
             raise ShiprollInputError("hydrodynamics needs offsets (CSV, [hull] TOML or preset)")
-        ds = capytaine_coefficients(offsets, kg, _frequencies(frequencies), draft, displacement,
-                                    _positive(density, "--density"), _positive(panel_size, "--panel-size"), cache_dir,
-                                    lid=lid, progress=_progress_factory(), notify=_note)
+        w = _frequencies(frequencies)
+        _positive(density, "--density"), _positive(panel_size, "--panel-size")
+        outputs_ready()
+        ds = capytaine_coefficients(offsets, kg, w, draft, displacement, density, panel_size, cache_dir, lid=lid,
+                                    progress=_progress_factory(), notify=_note)
     if out is not None:
         write_result(ds, out, table=radiation_columns(ds))
     summary = {"source": ds.attrs.get("source"), "frequencies": ds["frequency"].values.tolist(), "out": str(out) if out else None}
@@ -346,21 +357,21 @@ def hull_coefficients(file, preset, draft, displacement, kg, density, trim_deg, 
         restoring_coefficients,
     )
 
-    if out is not None:
-        check_out_path(out, "--out", (".toml", ".nc"))
-    if plot is not None:
-        check_out_path(plot, "--plot", (".png",))
     offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, density, False)
     _no_trim(trim_deg, "coefficients")
     if not hasattr(offsets, "sections"):
         raise ShiprollInputError("hull coefficients needs offsets (CSV, [hull] TOML or preset), not a mesh")
     wave_length = offsets.length if wave_length is None else _positive(wave_length, "--wave-length")
     check_breaking(2 * _nonnegative(max_amplitude, "--max-amplitude"), wave_length, "--max-amplitude", given="amplitude")
+    ranges = dict(heave_range=_positive(heave_range, "--heave-range"),
+                  roll_range=math.radians(_positive(roll_range_deg, "--roll-range-deg")),
+                  pitch_range=math.radians(_nonnegative(pitch_range_deg, "--pitch-range-deg")), max_amplitude=max_amplitude)
     restoring = HydrostaticRestoring(floating_hull(offsets, kg, draft, displacement, _positive(density, "--density")))
-    ds = restoring_coefficients(restoring, wave_length, heave_range=_positive(heave_range, "--heave-range"),
-                                roll_range=math.radians(_positive(roll_range_deg, "--roll-range-deg")),
-                                pitch_range=math.radians(_nonnegative(pitch_range_deg, "--pitch-range-deg")),
-                                max_amplitude=_nonnegative(max_amplitude, "--max-amplitude"))
+    if out is not None:
+        check_out_path(out, "--out", (".toml", ".nc"))
+    if plot is not None:
+        check_out_path(plot, "--plot", (".png",))
+    ds = restoring_coefficients(restoring, wave_length, **ranges)
     poly = polynomial_from_dataset(ds)
     if plot is not None:
         from shiproll.interfaces import figures

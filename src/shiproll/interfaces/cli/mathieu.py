@@ -16,6 +16,7 @@ from shiproll.interfaces.cli._common import (
     preset_option,
     json_option,
     out_option,
+    outputs_ready,
     cli,
     _progress_factory,
 )
@@ -46,7 +47,9 @@ def mathieu_params(file, preset, hull, as_json, out):
     study = _study_file(file, preset, hull)
     ship, waves = study.require("ship"), study.require("waves")
     parametric = study.require("parametric")
-    ds = mathieu_point(ship, parametric, waves.wave.met_frequency(f"{study.path} [waves]"), waves.wave)
+    met = waves.wave.met_frequency(f"{study.path} [waves]")
+    outputs_ready()
+    ds = mathieu_point(ship, parametric, met, waves.wave)
     _write_out(ds, out)
     _emit_dataset(ds, as_json)
 
@@ -64,6 +67,7 @@ def mathieu_chart(damping_ratio, axes, resolution, as_json, out):
 
     _nonnegative(damping_ratio, "--damping-ratio")
     grid = ChartAxes.default(axes, resolution)
+    outputs_ready()
     with _progress_factory()("Floquet chart") as progress:
         ds = stability_chart(grid, damping_ratio, progress=progress)
     _write_out(ds, out, "mathieu_chart")
@@ -88,6 +92,7 @@ def mathieu_threshold(frequency_ratio, damping_ratio, h_max, as_json, out):
     _positive(frequency_ratio, "--frequency-ratio")
     _nonnegative(damping_ratio, "--damping-ratio")
     _positive(h_max, "--h-max")
+    outputs_ready()
     ds = threshold_curve([frequency_ratio], damping_ratio, h_max)
     _write_out(ds, out)
     _emit({"h_critical": float(ds["h_critical"][0]), "frequency_ratio": frequency_ratio, "damping_ratio": damping_ratio},
@@ -111,6 +116,7 @@ def mathieu_intervals(gm_ratio, damping_ratio, ratio_min, ratio_max, as_json, ou
     _positive(ratio_max, "--max")
     if ratio_max <= ratio_min:
         raise ShiprollInputError(f"--max: expected a value > --min ({ratio_min}), received {ratio_max}")
+    outputs_ready()
     ds = unstable_bands(gm_ratio, damping_ratio, ratio_min, ratio_max)
     _write_out(ds, out)
     _emit({"intervals": [[float(a), float(b)] for a, b in zip(ds["lower"].values, ds["upper"].values)],

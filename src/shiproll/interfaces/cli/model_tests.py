@@ -15,6 +15,7 @@ from shiproll.interfaces.cli._common import (
     _positive,
     json_option,
     out_option,
+    outputs_ready,
     preset_option_for,
     cli,
 )
@@ -142,8 +143,6 @@ def decay(file, time_column, angle_column, angle_unit, amplitude, cubic, no_ode_
     from shiproll.interfaces.output import check_out_path, write_result
     from shiproll.studies.model_tests import analyse_decay
 
-    if plot is not None:
-        check_out_path(plot, "--plot", (".png",))
     if angle_column is None:
         from shiproll.descriptions.files import column_names
 
@@ -153,6 +152,9 @@ def decay(file, time_column, angle_column, angle_unit, amplitude, cubic, no_ode_
                                            "--angle-column", angle_unit)
     t, angle = cols["--time-column"], cols["--angle-column"] * scale
     amp = None if amplitude is None else _positive(amplitude, "--amplitude") * scale
+    outputs_ready()
+    if plot is not None:
+        check_out_path(plot, "--plot", (".png",))
     result = analyse_decay(t, angle, str(file), amp, cubic, not no_ode_fit)
 
     def figure(ds, path):
@@ -214,6 +216,7 @@ def forced(files, time_column, motion_column, moment_column, angle_unit, empty_f
         if (tank_preset is None) == (tank_file is None):
             raise ShiprollInputError("--empty needs exactly one of --tank-preset, --tank for the frozen-fluid part")
         utank = _tank_input(tank_file, tank_preset, "--tank-preset", "--tank")[0]
+    outputs_ready()
     ds = forced_table(records, empties, utank)
     _write_out(ds, out)
     if len(records) == 1 and not empties:

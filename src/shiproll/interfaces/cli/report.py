@@ -3,7 +3,8 @@
 import click
 
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, out_option
+from shiproll.interfaces.cli._common import (INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, out_option,
+                                             outputs_ready)
 from shiproll.interfaces.cli.coupled import _axis, _model, _resolved, config_argument, model_preset_option
 
 
@@ -47,10 +48,11 @@ def report_command(config, preset, frequency_ratio, wave_amplitude, method, desi
         from shiproll.descriptions.design import load_design_config
 
         design_spec = load_design_config(design_config)
-    if out is None:  # after the inputs: every other argument is checked first
-        raise ShiprollInputError("--out: expected the file for the report (.html), received none")
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
+    if out is None:  # after the inputs: every other argument is checked first
+        raise ShiprollInputError("--out: expected the file for the report (.html), received none")
+    outputs_ready()
     study = report_study(model, resolved=_resolved(model), ratios=ratios.values, amplitudes=amplitudes.values,
                          method=method, progress=_progress_factory())
     design = None

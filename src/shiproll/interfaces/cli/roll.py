@@ -17,6 +17,7 @@ from shiproll.interfaces.cli._common import (
     preset_option,
     json_option,
     out_option,
+    outputs_ready,
     cli,
 )
 
@@ -73,8 +74,9 @@ def roll_simulate(file, preset, hull, excitation, duration, initial_heel_deg, sa
     heel = math.radians(_finite(initial_heel_deg, "--initial-heel-deg")) if initial_heel_deg is not None else sim.initial_heel
     stored = samples if samples is not None else (None if dt is not None else sim.samples)
     source = study.parametric.source if excitation in ("parametric", "both") and study.parametric else ""
-    ds = simulate_roll(_model(study, excitation), duration, heel, sim.initial_rate, stored, dt=dt,
-                       gm_variation_source=source)
+    model = _model(study, excitation)
+    outputs_ready()
+    ds = simulate_roll(model, duration, heel, sim.initial_rate, stored, dt=dt, gm_variation_source=source)
     _write_out(ds, out, "roll_history")
     roll_deg = [math.degrees(x) for x in ds["roll_angle"].values]
     _emit({"status": ds.attrs["status"], "message": ds.attrs["message"], "capsize_time": ds.attrs["capsize_time"],
@@ -95,7 +97,8 @@ def roll_steady(file, preset, hull, excitation, as_json, out):
     """
     from shiproll.studies.roll import steady_response
 
-    study = _study_file(file, preset, hull)
-    ds = steady_response(_model(study, excitation))
+    model = _model(_study_file(file, preset, hull), excitation)
+    outputs_ready()
+    ds = steady_response(model)
     _write_out(ds, out)
     _emit_dataset(ds, as_json)

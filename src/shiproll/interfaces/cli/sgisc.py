@@ -8,7 +8,7 @@ import click
 from shiproll.descriptions.constants import KNOT, SEA_WATER_DENSITY
 from shiproll.errors import ShiprollInputError
 from shiproll.interfaces.cli._common import (FLOAT, INPUT_FILE, _emit_dataset, _finite, _positive, _progress_factory, _write_out, cli,
-                                             json_option, out_option, preset_option_for)
+                                             json_option, out_option, outputs_ready, preset_option_for)
 from shiproll.interfaces.cli.hull import HULL_PRESET_KINDS, _hull_input, _loading_values
 
 # what --json prints first (the rest of the Dataset follows)
@@ -38,19 +38,22 @@ def _offsets_and_loading(file, preset):
 
 
 def _kg_axis(against_kg, plot):
-    """The KGs of --against-kg (None without it), with --plot checked: the figure needs the sweep."""
+    """The KGs of --against-kg (None without it), then the output paths (--out, and --plot, which needs
+    the sweep): the last of the command's checks before its study."""
     from shiproll.descriptions.coupled import parse_axis
     from shiproll.interfaces.output import check_out_path
 
     if against_kg is None:
         if plot is not None:
             raise ShiprollInputError("--plot: the figure is the verdict against KG; give --against-kg LO:HI:N")
+        outputs_ready()
         return None
-    if plot is not None:
-        check_out_path(plot, "--plot", (".png",))
     axis = parse_axis(against_kg, "--against-kg", "command line", gt=0)
     if axis.n < 2:
         raise ShiprollInputError(f"--against-kg: expected N >= 2 heights of G, received {axis.n}")
+    outputs_ready()  # the inputs are checked: now where the results go
+    if plot is not None:
+        check_out_path(plot, "--plot", (".png",))
     return axis.values
 
 
@@ -130,11 +133,11 @@ def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge
     draft, displacement, kg = _loading_values(offsets, loading, file or preset, draft, displacement, kg, density, False)
     if midship_coefficient is not None:
         _finite(midship_coefficient, "--midship-coefficient")
+    _finite(kg, "--kg"), _positive(density, "--density"), _finite(bilge_keel_area, "--bilge-keel-area")
     kgs = _kg_axis(against_kg, plot)
     with _progress_factory()("GM along the wave") as progress:
-        ds = parametric_roll_level1(offsets, _finite(kg, "--kg"), draft, displacement, _positive(density, "--density"),
-                                    _finite(bilge_keel_area, "--bilge-keel-area"), sharp_bilge, midship_coefficient,
-                                    full_load_draft, route, constants, progress=progress)
+        ds = parametric_roll_level1(offsets, kg, draft, displacement, density, bilge_keel_area, sharp_bilge,
+                                    midship_coefficient, full_load_draft, route, constants, progress=progress)
     extra = {"out": str(out) if out else None}
     if kgs is None:
         _write_out(ds, out)

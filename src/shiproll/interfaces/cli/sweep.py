@@ -5,7 +5,8 @@ from pathlib import Path
 import click
 
 from shiproll.errors import ShiprollInputError
-from shiproll.interfaces.cli._common import INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, output_check
+from shiproll.interfaces.cli._common import (INPUT_FILE, _emit, _note, _progress_factory, cli, json_option, output_check,
+                                             outputs_ready)
 
 
 def _check_store_path(value):
@@ -44,9 +45,12 @@ def sweep_command(config, out, workers, scheduler, connect_timeout, resume, as_j
     import numpy as np
 
     from shiproll.descriptions.sweep import load_sweep_config
-    from shiproll.studies.sweep import REASON, check_store, run_sweep, shared_hydrodynamics, sweep_tasks
+    from shiproll.studies.sweep import (REASON, check_executor_arguments, check_store, run_sweep, shared_hydrodynamics,
+                                        sweep_tasks)
 
     spec = load_sweep_config(config)
+    check_executor_arguments(workers, scheduler, connect_timeout)
+    outputs_ready()
     check_store(out, spec, resume)  # a store in the way is an error before any work
     shared_hydrodynamics(spec, progress=_progress_factory(), notify=_note)
     timings = []

@@ -17,6 +17,7 @@ from shiproll.interfaces.cli._common import (
     file_argument,
     json_option,
     out_option,
+    outputs_ready,
     preset_option_for,
     cli,
 )
@@ -74,6 +75,7 @@ def tank_info_command(file, preset, formulation, as_json, out):
     if formulation:
         utank = replace(utank, formulation=formulation)
     loading = raw.ship.loading if raw is not None and isinstance(raw.ship, HullShip) else None
+    outputs_ready()
     ds = tank_info(utank, ship, loading)
     _write_out(ds, out)
     _emit_dataset(ds, as_json)
@@ -92,7 +94,9 @@ def tank_response_command(file, preset, frequencies, as_json, out):
     from shiproll.studies.tank import tank_response
 
     utank, _, _ = _tank_input(file, preset)
-    ds = tank_response(utank, _frequencies(frequencies))
+    w = _frequencies(frequencies)
+    outputs_ready()
+    ds = tank_response(utank, w)
     _write_out(ds, out, "tank_response")
     i = int(np.argmax(ds["moment_ratio"].values))
     _emit({"natural_frequency": ds.attrs["natural_frequency"], "peak_moment_ratio": float(ds["moment_ratio"][i]),
@@ -121,6 +125,8 @@ def tank_rao_command(file, preset, frequencies, time_domain, as_json, out):
     ship, utank, study = _ship_and_tank(file, preset)
     w4 = ship.natural_frequency
     w = _frequencies(frequencies) if frequencies else np.linspace(0.3 * w4, 2.5 * w4, 600)
+    waves = study.require("waves").wave if time_domain else None
+    outputs_ready()
     ds = roll_rao(ship, utank, w)
     _write_out(ds, out, "roll_rao")
     summary = {"peak_roll_reduction": ds.attrs["peak_roll_reduction"], "tuning_ratio": ds.attrs["tuning_ratio"],
@@ -128,7 +134,6 @@ def tank_rao_command(file, preset, frequencies, time_domain, as_json, out):
                "peak_roll_rao_without_tank": float(ds["roll_rao_without_tank"].max()),
                "peak_roll_rao_with_tank": float(ds["roll_rao_with_tank"].max()), "out": str(out) if out else None}
     if time_domain:
-        waves = study.require("waves").wave
         slope = waves.slope_amplitude
         td = roll_time_domain(ship, utank, w4, slope, duration=80 * 2 * math.pi / w4)
         fd = roll_rao(ship, utank, np.array([w4]))
@@ -150,8 +155,9 @@ def tank_tuning_command(file, preset, tuning, mass, as_json, out):
     from shiproll.studies.tank import tuning_study
 
     ship, utank, _ = _ship_and_tank(file, preset)
+    tunings, masses = _frequencies(tuning, "--tuning"), _frequencies(mass, "--mass")
     with _progress_factory()("tuning grid") as progress:
-        ds = tuning_study(ship, utank, _frequencies(tuning, "--tuning"), _frequencies(mass, "--mass"), progress=progress)
+        ds = tuning_study(ship, utank, tunings, masses, progress=progress)
     _write_out(ds, out, "tank_tuning")
     best = ds["peak_roll_reduction"].fillna(-1e9).argmax(...)
     _emit({"best_peak_roll_reduction": float(ds["peak_roll_reduction"].max()),
