@@ -11,7 +11,8 @@ import time
 import pytest
 
 from shiproll.descriptions.sweep import load_sweep_config
-from shiproll.studies.sweep import open_sweep, run_sweep
+from shiproll.studies.coupled import TABLE_NODES
+from shiproll.studies.sweep import done_tasks, open_sweep, run_sweep
 
 from cli_helpers import one_line_error, run
 from test_sweep import TUNING_GM, free_address, identical, write_config
@@ -36,30 +37,57 @@ def test_sweep_json(capsys, folder):
     assert code == 0 and json.loads(out)["computed_now"] == 0
 
 
-def test_kill_and_resume_gives_the_uninterrupted_result(folder):
-    """A real `shiproll sweep` process killed with SIGKILL after its second task, then --resume: only
-    the missing tasks run, and the store equals an uninterrupted run's bit for bit."""
-    path = write_config(folder, '"tank.tuning" = [0.9, 1.0, 1.1]\n"ship.gm" = [0.33, 0.37]', "kill.toml", periods=200)
-    store = folder / "kill.zarr"
-    command = [sys.executable, "-m", "shiproll.interfaces.cli", "sweep", str(path), "--out", str(store)]
-    child = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, env=os.environ.copy())
-    seen = []
-    deadline = time.monotonic() + 120
-    for line in child.stderr:  # the progress lines: "... (k of 6)"
-        seen.append(line)
-        if "(2 of 6)" in line or "(3 of 6)" in line or time.monotonic() > deadline:
-            child.send_signal(signal.SIGKILL)
-            break
-    child.wait()
-    assert child.returncode == -signal.SIGKILL, seen
-    with open_sweep(store) as partial:
-        done_before = int(partial["task_done"].sum())
-    assert 1 <= done_before < 6, seen
-    resumed = subprocess.run(command + ["--resume", "--json"], capture_output=True, text=True, env=os.environ.copy())
+# More frequency ratios than studies.coupled.TABLE_NODES: a map's restoring is then interpolated between
+# fits in the wave length, the path whose last bits once changed from process to process
+KILL_RATIOS = f"1.5:3.0:{TABLE_NODES + 1}"
+KILL_SWEEP = '"tank.tuning" = [0.9, 1.0, 1.1]\n"tank.mass_ratio" = [0.02, 0.03]'
+KILL_TASKS = 6
+
+
+def _kill_when_done(child, store, tasks: int, log, timeout: float = 300.0) -> None:
+    """SIGKILL the process group of ``child`` once ``store`` holds ``tasks`` finished tasks."""
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline and child.poll() is None:
+            if store.exists() and done_tasks(store).sum() >= tasks:
+                break
+            time.sleep(0.05)
+        assert child.poll() is None, f"the sweep ended before it was killed: {log.read_text()[-2000:]}"
+    finally:
+        os.killpg(child.pid, signal.SIGKILL)  # the CLI and, with --workers, its Dask cluster
+        child.wait()
+
+
+@pytest.mark.parametrize("workers", [None, pytest.param(2, marks=pytest.mark.dask)], ids=["in-process", "two-workers"])
+def test_kill_and_resume_gives_the_uninterrupted_result(tmp_path, workers):
+    """The user's way: on an empty numba cache (a fresh NUMBA_CACHE_DIR for every process of the test,
+    the Dask workers included), an uninterrupted `shiproll sweep`; then another into a second store, its
+    process group killed with SIGKILL part-way, then --resume: only the missing tasks run, and every
+    variable equals the uninterrupted run's bit for bit (NaNs included)."""
+    if workers:
+        pytest.importorskip("distributed")
+    path = write_config(tmp_path, KILL_SWEEP, ratios=KILL_RATIOS, amplitudes="0.4:1.0:2")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba-cache")}
+    flags = ["--workers", str(workers)] if workers else []
+
+    def command(store, *more):
+        return [sys.executable, "-m", "shiproll.interfaces.cli", "sweep", str(path), "--out", str(store), *flags, *more]
+
+    uninterrupted = subprocess.run(command(tmp_path / "uninterrupted.zarr"), capture_output=True, text=True, env=env,
+                                   cwd=tmp_path)
+    assert uninterrupted.returncode == 0, uninterrupted.stderr
+    store, log = tmp_path / "killed.zarr", tmp_path / "killed.log"
+    with log.open("w") as stderr:
+        child = subprocess.Popen(command(store), stdout=subprocess.DEVNULL, stderr=stderr, env=env, cwd=tmp_path,
+                                 start_new_session=True)
+        _kill_when_done(child, store, 2, log)
+    assert child.returncode == -signal.SIGKILL, log.read_text()
+    done_before = int(done_tasks(store).sum())
+    assert 2 <= done_before < KILL_TASKS, log.read_text()
+    resumed = subprocess.run(command(store, "--resume", "--json"), capture_output=True, text=True, env=env, cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr
-    assert json.loads(resumed.stdout)["computed_now"] == 6 - done_before
-    expected = run_sweep(load_sweep_config(path), folder / "kill_reference.zarr").load()
-    identical(open_sweep(store).load(), expected)
+    assert json.loads(resumed.stdout)["computed_now"] == KILL_TASKS - done_before
+    identical(open_sweep(store).load(), open_sweep(tmp_path / "uninterrupted.zarr").load())
 
 
 def test_store_path_errors(capsys, folder):

@@ -211,6 +211,38 @@ def test_a_tank_wider_than_the_ship_is_an_error(tmp_path):
         study.resolve_model(load_model_file(model_file(tmp_path, text)))
 
 
+def test_chebyshev_interpolation_reproduces_polynomials_of_its_degree():
+    """Through n Chebyshev points the interpolant of a polynomial of degree n - 1 is that polynomial
+    (Berrut & Trefethen 2004, section 3): the Chebyshev polynomials T_0 ... T_23 of the wave length
+    mapped onto [-1, 1], between and beyond the nodes' span, to rounding; at a node, the node's
+    value exactly."""
+    lo, hi, n = 20.0, 120.0, 24
+    nodes, _ = study.chebyshev_points(lo, hi, n)
+
+    def chebyshev(x):  # T_k(u), u the length mapped onto [-1, 1]: (len(x), n)
+        u = (2.0 * np.asarray(x) - (lo + hi)) / (hi - lo)
+        return np.cos(np.arange(n)[None, :] * np.arccos(u)[:, None])
+
+    at = np.linspace(lo, hi, 97)
+    np.testing.assert_allclose(study.chebyshev_interpolation(lo, hi, chebyshev(nodes), at), chebyshev(at), rtol=0,
+                               atol=1e-13)
+    assert np.array_equal(study.chebyshev_interpolation(lo, hi, chebyshev(nodes), nodes[[0, 7, 23]]),
+                          chebyshev(nodes)[[0, 7, 23]])
+
+
+def test_restoring_table_repeats_bit_for_bit(trawler):
+    """Interpolated over the wave length (more lengths than TABLE_NODES), the restoring is the same to
+    the last bit call after call (scipy's BarycentricInterpolator, which multiplies out its weights
+    in a random order, changed them from call to call and process to process, and with them a
+    sweep's maps)."""
+    _, model = trawler
+    we = np.linspace(1.5, 3.0, study.TABLE_NODES + 1) * model.natural_frequency
+    _, lengths = study.wave_for_encounter(we, 0.3, math.pi, model.length)
+    first = study.restoring_table(model, lengths)
+    assert np.array_equal(first, study.restoring_table(model, lengths[::-1])[:, ::-1])
+    assert first.tobytes() == study.restoring_table(model, lengths).tobytes()
+
+
 def test_restoring_table_over_wave_length_interpolates_the_direct_fits(trawler):
     """The map's restoring (fits at Chebyshev nodes in the wave length, interpolated) against direct
     fits at the map's own wave lengths: forces over the fit box within the stated bounds."""

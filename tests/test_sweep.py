@@ -28,8 +28,8 @@ from shiproll.studies.hydrodynamics import precomputed_trawler
 
 SMALL_RUN = """
 [grid]
-frequency_ratio = "1.8:2.6:4"
-wave_amplitude = "0.2:1.0:3"
+frequency_ratio = "{ratios}"
+wave_amplitude = "{amplitudes}"
 [simulation]
 periods = {periods}
 steps_per_period = 32
@@ -37,9 +37,10 @@ record_periods = 5
 """
 
 
-def write_config(folder: Path, sweep: str, name: str = "sweep.toml", periods: int = 40, head: str = 'preset = "trawler"'):
+def write_config(folder: Path, sweep: str, name: str = "sweep.toml", periods: int = 40, head: str = 'preset = "trawler"',
+                 ratios: str = "1.8:2.6:4", amplitudes: str = "0.2:1.0:3"):
     path = folder / name
-    path.write_text(f"{head}\n[sweep]\n{sweep}\n{SMALL_RUN.format(periods=periods)}")
+    path.write_text(f"{head}\n[sweep]\n{sweep}\n{SMALL_RUN.format(periods=periods, ratios=ratios, amplitudes=amplitudes)}")
     return path
 
 

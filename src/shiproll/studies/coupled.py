@@ -199,11 +199,55 @@ def _kernel_order(poly) -> np.ndarray:
     return column
 
 
+def chebyshev_points(lo: float, hi: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The Chebyshev points of the first kind on [lo, hi], x_j = (lo + hi) / 2 + (hi - lo) / 2
+    cos((2 j + 1) pi / (2 n)), j = 0 ... n - 1, and their barycentric weights in closed form,
+    w_j = (-1)^j sin((2 j + 1) pi / (2 n)) (Berrut & Trefethen 2004, eq. 5.3; any common factor
+    cancels in :func:`chebyshev_interpolation`)."""
+    angles = np.pi * (np.arange(n) + 0.5) / n
+    signs = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
+    return 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(angles), signs * np.sin(angles)
+
+
+def chebyshev_interpolation(lo: float, hi: float, values, at) -> np.ndarray:
+    """The polynomial through ``values`` (n, r) at the :func:`chebyshev_points` of [lo, hi],
+    evaluated at ``at`` (m,): (m, r).
+
+    Notes
+    -----
+    The barycentric formula of the second kind, p(x) = sum_j w_j y_j / (x - x_j) / sum_j w_j / (x - x_j)
+    (Berrut & Trefethen 2004, eq. 4.2), with the closed-form weights of the points (their eq. 5.3),
+    summed node by node in a fixed order, without BLAS: the same bits in every process. (scipy's
+    ``BarycentricInterpolator`` computes the weights as products over the nodes in a random order, a
+    new one per call, so its last bits change from call to call and from process to process: a
+    sweep's maps would not repeat bit for bit.)
+
+    References
+    ----------
+    Berrut, J.-P., Trefethen, L. N. (2004). Barycentric Lagrange interpolation. SIAM Review 46(3),
+    501-517. doi:10.1137/S0036144502417715
+    """
+    values, at = np.asarray(values, float), np.asarray(at, float)
+    nodes, weights = chebyshev_points(lo, hi, values.shape[0])
+    numerator = np.zeros((at.size, values.shape[1]))
+    denominator = np.zeros(at.size)
+    on_node = np.full(at.size, -1)
+    for j in range(values.shape[0]):
+        offset = at - nodes[j]
+        on_node[offset == 0.0] = j
+        term = weights[j] / np.where(offset == 0.0, 1.0, offset)
+        numerator += term[:, None] * values[j]
+        denominator += term
+    out = numerator / denominator[:, None]
+    hit = on_node >= 0
+    out[hit] = values[on_node[hit]]  # at a node the formula is 0 / 0: the node's value
+    return out
+
+
 def restoring_table(model: CoupledModel, wave_lengths, nodes: int = TABLE_NODES) -> np.ndarray:
     """Restoring coefficients (3 * N_TERMS, n) in the kernel's order at each wave length [m]: fitted
-    at each distinct length, or above ``nodes`` of them at Chebyshev nodes and interpolated."""
-    from scipy.interpolate import BarycentricInterpolator
-
+    at each distinct length, or above ``nodes`` of them at Chebyshev nodes and interpolated
+    (:func:`chebyshev_interpolation`)."""
     lengths = np.asarray(wave_lengths, float)
     distinct, inverse = np.unique(np.round(lengths, 9), return_inverse=True)
     ranges = model.fit_box
@@ -213,9 +257,10 @@ def restoring_table(model: CoupledModel, wave_lengths, nodes: int = TABLE_NODES)
         fitted = np.array([_kernel_order(poly) for poly in fit_restoring_polynomials(model.restoring, distinct, **kwargs)])
         return fitted[inverse].T
     lo, hi = distinct[0], distinct[-1]
-    at = 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(np.pi * (np.arange(nodes) + 0.5) / nodes)
+    at, _ = chebyshev_points(lo, hi, nodes)
     fitted = np.array([_kernel_order(poly) for poly in fit_restoring_polynomials(model.restoring, at, **kwargs)])
-    return BarycentricInterpolator(at, fitted)(lengths).T
+    each, back = np.unique(lengths, return_inverse=True)  # a grid's points share its wave lengths: each once
+    return chebyshev_interpolation(lo, hi, fitted, each)[back].T
 
 
 def _polynomial_columns(model: CoupledModel, wave_lengths) -> np.ndarray:
