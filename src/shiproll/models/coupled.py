@@ -33,9 +33,11 @@ from shiproll.models.coupled_tank import friction_rate, tank_terms
 
 N_STATE = 8
 # LLVM's fast-math flags that fuse multiply-adds and allow reciprocals. Not "reassoc": with it the code
-# LLVM makes depends on where the kernel is compiled (the process that compiled it fresh and a Dask
-# worker that loaded it from numba's cache gave maps differing in the last bits), and a sweep must give
-# the same bits on every worker (tests/test_sweep.py); leaving it out costs 2-3 % (bench_coupled.py).
+# LLVM makes depends on where the kernel is compiled (compiled fresh and loaded from numba's cache, the
+# same kernel gives other last bits), and a sweep must give the same bits on every worker and after a
+# resume (tests/test_cli_sweep.py); leaving it out costs 2-3 % (bench_coupled.py). Fusion stays the same
+# wherever the code comes from because every helper of a function with these flags is inline="always"
+# (no expression spans a call that LLVM may or may not inline): keep it so (docs/architecture.md).
 # Not "nnan"/"ninf": a blow-up must stay a NaN or an infinity for the integrator to record it as a failure.
 FAST = {"contract", "arcp", "nsz"}
 
