@@ -73,8 +73,8 @@ def test_kill_and_resume_gives_the_uninterrupted_result(tmp_path, workers):
     def command(store, *more):
         return [sys.executable, "-m", "shiproll.interfaces.cli", "sweep", str(path), "--out", str(store), *flags, *more]
 
-    uninterrupted = subprocess.run(command(tmp_path / "uninterrupted.zarr"), capture_output=True, text=True, env=env,
-                                   cwd=tmp_path)
+    finished = dict(capture_output=True, text=True, env=env, cwd=tmp_path)
+    uninterrupted = subprocess.run(command(tmp_path / "uninterrupted.zarr"), **finished)
     assert uninterrupted.returncode == 0, uninterrupted.stderr
     store, log = tmp_path / "killed.zarr", tmp_path / "killed.log"
     with log.open("w") as stderr:
@@ -84,7 +84,7 @@ def test_kill_and_resume_gives_the_uninterrupted_result(tmp_path, workers):
     assert child.returncode == -signal.SIGKILL, log.read_text()
     done_before = int(done_tasks(store).sum())
     assert 2 <= done_before < KILL_TASKS, log.read_text()
-    resumed = subprocess.run(command(store, "--resume", "--json"), capture_output=True, text=True, env=env, cwd=tmp_path)
+    resumed = subprocess.run(command(store, "--resume", "--json"), **finished)
     assert resumed.returncode == 0, resumed.stderr
     assert json.loads(resumed.stdout)["computed_now"] == KILL_TASKS - done_before
     identical(open_sweep(store).load(), open_sweep(tmp_path / "uninterrupted.zarr").load())
