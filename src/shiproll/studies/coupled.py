@@ -288,8 +288,10 @@ def parameter_columns(model: CoupledModel, frequency_ratio, amplitude, froude_nu
     amp = np.ravel(np.broadcast_to(np.asarray(amplitude, float), np.shape(frequency_ratio)))
     we = ratio * model.natural_frequency
     omega, wave_length = wave_for_encounter(we, froude_number, heading, model.length)
-    steep = np.flatnonzero(2.0 * amp > BREAKING_STEEPNESS * wave_length)
-    if steep.size:  # no regular wave is steeper: an impossible point of the grid, not a map outcome
+    # no regular wave is steeper: an impossible point of the grid, not a map outcome (the roll-only kinds
+    # take A_w as the scale of their GM variation and model no wave along a hull)
+    steep = np.flatnonzero(2.0 * amp > BREAKING_STEEPNESS * wave_length) if model.hull else np.array([], int)
+    if steep.size:
         i = steep[np.argmax(2.0 * amp[steep] / wave_length[steep])]
         raise ShiprollInputError(f"wave_amplitude: A_w = {amp[i]:.4g} m on the {wave_length[i]:.4g} m wave met at w_e / w4 = "
                                  f"{ratio[i]:.4g} is a wave steeper than the breaking limit H / lambda = 1/7 (H = "
