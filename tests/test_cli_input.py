@@ -420,3 +420,21 @@ def test_every_command_checks_its_inputs_before_its_output_path(capsys, tmp_path
         code, stdout, err = run(capsys, *name.split(), *args, "--out", out)
         assert words in err, (name, err)
         one_line_error(code, stdout, err, words)
+
+
+def test_a_loading_without_upright_stability_says_so_not_what_the_damping_needs(capsys, tmp_path):
+    """10 kg in the trawler hull floats 7 mm deep, where KM (1.38 m) is below KG: the study says that the
+    roll studies need GM > 0, names kg and the light loading, and gives GM and KM."""
+    from shiproll.models.hydrostatics import hydrostatics
+
+    folder = tmp_path / "ship"
+    assert run(capsys, "presets", "export", "trawler", folder)[0] == 0
+    hull = folder / "trawler_hull.toml"
+    text = hull.read_text()
+    hull.write_text("\n".join("displacement = 10.0" if line.startswith("displacement =") else line
+                              for line in text.splitlines()) + "\n")
+    code, out, err = run(capsys, "mathieu", "params", folder / "trawler.toml", "--json")
+    statics = hydrostatics(trawler_like_hull(), 2.7178, displacement=10.0)
+    assert statics["gm"] < 0
+    one_line_error(code, out, err.splitlines()[-1] + "\n", "kg", "GM > 0", f"GM = {statics['gm']:.4g} m",
+                   "check the [hull] displacement (in kg)")

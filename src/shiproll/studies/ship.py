@@ -34,6 +34,13 @@ def roll_ship(spec: HullShip) -> RollShip:
     and damping from the rest of the section."""
     loading = spec.loading
     statics = hydrostatics(loading.offsets, loading.kg, loading.draft, loading.displacement, loading.density, loading.trim)
+    if not statics["gm"] > 0:  # a loading that lolls: the roll models linearise about upright
+        light = light_loading(loading.offsets, statics["displacement"], loading.density)
+        hint = ("; the loading is light: check the [hull] displacement (in kg)" if light else "; lower kg")
+        raise ShiprollInputError(
+            f"{spec.hull_file} [hull]: kg: the roll studies need GM > 0 upright; KG = {loading.kg:g} m gives GM = "
+            f"{statics['gm']:.4g} m (KM = {statics['kb'] + statics['bm']:.4g} m at the draft {statics['draft']:.4g} m)"
+            + (f", the ship lolls at {statics['angle_of_loll']:.3g} deg" if statics["angle_of_loll"] else "") + hint)
     curve = gz_curve(loading.offsets, loading.kg, GZ_TABLE_HEELS, loading.draft, loading.displacement, loading.density,
                      trim=loading.trim)
     heel, gz = curve["heel"].values, curve["gz"].values
