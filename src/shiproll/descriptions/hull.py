@@ -333,6 +333,8 @@ def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loade
     """A [hull] table: ``offsets`` (CSV path), ``preset`` or ``form`` (a form generator with its
     parameters as keys, :data:`TRAWLER_FORM`); ``draft`` or ``displacement``; ``kg``; optionally
     ``density``, ``trim_deg`` and ``name`` (the hull's name in results and figures)."""
+    if not isinstance(m, dict):
+        raise ShiprollInputError(f"{source}: expected a table of keys (offsets or preset, and the loading), received {m!r}")
     no_unknown_keys(m, HULL_KEYS | FORM_KEYS, source)
     which = exactly_one(m, ("offsets", "preset", "form"), source)
     if not isinstance(m[which], str):
