@@ -13,3 +13,12 @@ def test_a_hull_section_that_is_not_a_table(capsys, tmp_path):
     one_line_error(*run(capsys, "hull", "gz", hull), "hull.toml [hull]", "expected a table", "received nan")
     hull.write_text('hull = "trawler"\n')
     one_line_error(*run(capsys, "hull", "info", hull), "[hull]", "expected a table", "received 'trawler'")
+
+
+def test_a_billion_girth_points_is_an_error_not_a_hang(capsys, tmp_path):
+    """`hull mesh --girth-points 99999999999999999999` split gaps one at a time, for ever."""
+    out = tmp_path / "hull.stl"
+    for count in ("99999999999999999999", "2001", "0"):
+        one_line_error(*run(capsys, "hull", "mesh", "--preset", "trawler-hull", "--out", out, "--girth-points", count),
+                       "--girth-points", "expected 1 to 2000", f"received {count}")
+    assert not out.exists()

@@ -369,6 +369,9 @@ def hull_loading_from_mapping(m: dict, source: str, base_dir: Path, preset_loade
     return loading
 
 
+MAX_GIRTH_POINTS = 2000  # per half-section: 2 mm apart on a 4 m girth, finer than any offsets; 330k triangles
+
+
 def mesh_from_offsets(offsets: HullOffsets, girth_points: int | None = None):
     """A closed triangulated surface of the hull (vertices (n, 3), faces (m, 3)), pure numpy.
 
@@ -376,10 +379,14 @@ def mesh_from_offsets(offsets: HullOffsets, girth_points: int | None = None):
     points and is filled up to ``girth_points`` by halving its longest gaps, then mirrored; neighbouring sections are joined
     by ruled strips; the end sections are closed by horizontal strips and the deck by strips
     between the deck edges. Faces are oriented outwards. ``girth_points`` defaults to 48, or to the
-    largest section's point count (plus its centreline point) if that is more.
+    largest section's point count (plus its centreline point) if that is more; at most
+    :data:`MAX_GIRTH_POINTS` (the gaps are split one at a time: a billion would never end).
     """
     if girth_points is None:
         girth_points = max(48, max(z.size for z, _ in offsets.sections) + 1)
+    if girth_points > MAX_GIRTH_POINTS:
+        raise ShiprollInputError(f"girth_points: expected at most {MAX_GIRTH_POINTS} points per half-section, "
+                                 f"received {girth_points}")
     rings = []
     for x, (z, y) in zip(offsets.stations, offsets.sections):
         path = np.column_stack([np.concatenate([[0.0], y]), np.concatenate([[z[0]], z])])

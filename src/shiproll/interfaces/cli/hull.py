@@ -246,7 +246,7 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_
 @click.option("--out", type=click.Path(path_type=Path), required=True, help="The mesh file to write (.stl).")
 def hull_mesh(file, preset, girth_points, out):
     """Write the closed triangulated surface of an offsets hull (STL), e.g. for the mesh path or BEM."""
-    from shiproll.descriptions.hull import mesh_from_offsets
+    from shiproll.descriptions.hull import MAX_GIRTH_POINTS, mesh_from_offsets
     from shiproll.interfaces.output import check_out_path
     from shiproll.models.mesh_hydrostatics import MeshGeometry
 
@@ -254,6 +254,9 @@ def hull_mesh(file, preset, girth_points, out):
     offsets, _ = _hull_input(file, preset)
     if not hasattr(offsets, "sections"):
         raise ShiprollInputError("hull mesh needs offsets (CSV, [hull] TOML or preset), not a mesh")
+    if girth_points is not None and not 1 <= girth_points <= MAX_GIRTH_POINTS:
+        raise ShiprollInputError(f"--girth-points: expected 1 to {MAX_GIRTH_POINTS} points per half-section, "
+                                 f"received {girth_points}")
     geom = MeshGeometry(*mesh_from_offsets(offsets, girth_points), name=offsets.name)
     try:
         geom.mesh.export(out)
