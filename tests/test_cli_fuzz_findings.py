@@ -22,3 +22,22 @@ def test_a_billion_girth_points_is_an_error_not_a_hang(capsys, tmp_path):
         one_line_error(*run(capsys, "hull", "mesh", "--preset", "trawler-hull", "--out", out, "--girth-points", count),
                        "--girth-points", "expected 1 to 2000", f"received {count}")
     assert not out.exists()
+
+
+IKEDA = ["damping", "ikeda", "--length", "21", "--breadth", "6.2", "--block-coefficient", "0.6", "--midship-coefficient",
+         "0.95", "--og", "-0.5", "--roll-amplitude-deg", "10", "--frequency", "0.86"]
+
+
+def test_the_ikeda_fit_far_outside_its_ranges_is_an_error_not_an_overflow(capsys, tmp_path):
+    """A water density of 1025^2 kg/m^3 (hull damping) or a draft of 1e-30 m (damping ikeda): B/d in
+    the thousands, where math.exp of the eddy fit raised OverflowError."""
+    one_line_error(*run(capsys, *IKEDA, "--draft", "1e-30"), "simplified Ikeda", "B/d = 6.2e+30", "B/d 2.5 to 4.5")
+    study = (preset_path("trawler").read_text()).replace('hull = "trawler_hull.toml"', 'hull = "hull.toml"')
+    (tmp_path / "study.toml").write_text(study)
+    (tmp_path / "hull.toml").write_text('[hull]\npreset = "trawler"\ndisplacement = 170000.0\nkg = 2.7178\n'
+                                        'density = 1050625.0\n')
+    code, out, err = run(capsys, "hull", "damping", tmp_path / "study.toml", "--amplitudes-deg", "5:10:2")
+    assert code == 2 and out == "" and err.splitlines()[-1].startswith("shiproll: error: the simplified Ikeda"), err
+    assert "Traceback" not in err and "overflow encountered" not in err  # no numpy warning on the way
+    # at the ship's own draft nothing changes: a finite estimate
+    assert run(capsys, *IKEDA, "--draft", "2.15")[0] == 0

@@ -230,7 +230,8 @@ def eddy_hat(breadth_draft_ratio: float, block_coefficient: float, midship_coeff
                                                              + 0.04567 * x2 + 0.9408)
     b_e2 = (0.25 * x4 + 0.95) * x4 + _poly([-219.2, 443.7, -283.3, 59.6], x2)
     b_e3 = (46.5 - 15.0 * x1) * x2 + 11.2 * x1 - 28.6
-    c_r = a_e * math.exp(b_e1 + b_e2 * x3**b_e3)
+    # numpy, not math: far outside the fit this overflows to inf (which ikeda_damping reports) rather than raising
+    c_r = a_e * np.exp(b_e1 + b_e2 * np.power(np.float64(x3), b_e3))
     phi = np.asarray(roll_amplitude, dtype=float)
     return 4.0 * np.asarray(omega_hat, dtype=float) * phi / (3.0 * math.pi * x2 * x1**3) * c_r
 
@@ -389,11 +390,18 @@ def ikeda_damping(length: float, breadth: float, draft: float, block_coefficient
     bd, ogd = breadth / draft, og / draft
     keel_l, keel_b = bilge_keel_length / length, bilge_keel_breadth / breadth
     w_hat = frequency_hat(omega, breadth, gravity)
-    friction = friction_hat(length, breadth, draft, block_coefficient, og, phi, omega, kinematic_viscosity, gravity)
-    wave = wave_hat(bd, block_coefficient, midship_coefficient, ogd, w_hat)
-    eddy = eddy_hat(bd, block_coefficient, midship_coefficient, ogd, w_hat, phi)
-    keel = bilge_keel_hat(bd, block_coefficient, midship_coefficient, ogd, w_hat, phi, keel_l, keel_b)
+    with np.errstate(over="ignore", invalid="ignore"):  # far outside the fits: not finite, an error below
+        friction = friction_hat(length, breadth, draft, block_coefficient, og, phi, omega, kinematic_viscosity, gravity)
+        wave = wave_hat(bd, block_coefficient, midship_coefficient, ogd, w_hat)
+        eddy = eddy_hat(bd, block_coefficient, midship_coefficient, ogd, w_hat, phi)
+        keel = bilge_keel_hat(bd, block_coefficient, midship_coefficient, ogd, w_hat, phi, keel_l, keel_b)
     friction, wave, eddy, keel = np.broadcast_arrays(friction, wave, eddy, keel)
+    for name, part in (("friction", friction), ("wave", wave), ("eddy", eddy), ("bilge keel", keel)):
+        if not np.all(np.isfinite(part)):
+            ranges = ", ".join(f"{k} {lo:g} to {hi:g}" for k, (lo, hi) in VALIDITY_RANGES.items() if k in ("B/d", "C_B", "C_m", "OG/d"))
+            raise ShiprollInputError(f"the simplified Ikeda method's {name} damping overflows at B/d = {bd:.4g}, "
+                                     f"C_B = {block_coefficient:.4g}, C_m = {midship_coefficient:.4g}, OG/d = {ogd:.4g}, "
+                                     f"far outside its fitted ranges ({ranges}): check the draft, breadth and density")
     # the eddy fit's A_E(C_B) crosses zero near C_B = 0.845, inside the fitted range: the value is
     # kept as the method gives it (as the authors' program does), and said
     for name, part in (("wave", wave), ("eddy", eddy), ("bilge keel", keel)):
