@@ -1,9 +1,19 @@
 """What the command-line fuzz (tests/test_cli_fuzz.py) found, each as a plain test: the input that
 gave a traceback, a hang or an exit code other than 0 or 2, and the one-line error it gives now."""
 
+import json
+
 from shiproll.descriptions.presets import preset_path
 
-from cli_helpers import one_line_error, run
+from cli_helpers import SHIP, one_line_error, run
+
+
+def error_after_warnings(code, out, err, *words):
+    """Exit code 2, nothing on stdout, the error the last line of stderr (after any warnings), naming ``words``."""
+    lines = err.splitlines()
+    assert code == 2 and out == "" and "Traceback" not in err, err
+    assert all(line.startswith("shiproll: warning:") for line in lines[:-1]), err
+    assert lines[-1].startswith("shiproll: error") and all(w in lines[-1] for w in words), err
 
 
 def test_a_hull_section_that_is_not_a_table(capsys, tmp_path):
@@ -37,7 +47,21 @@ def test_the_ikeda_fit_far_outside_its_ranges_is_an_error_not_an_overflow(capsys
     (tmp_path / "hull.toml").write_text('[hull]\npreset = "trawler"\ndisplacement = 170000.0\nkg = 2.7178\n'
                                         'density = 1050625.0\n')
     code, out, err = run(capsys, "hull", "damping", tmp_path / "study.toml", "--amplitudes-deg", "5:10:2")
-    assert code == 2 and out == "" and err.splitlines()[-1].startswith("shiproll: error: the simplified Ikeda"), err
-    assert "Traceback" not in err and "overflow encountered" not in err  # no numpy warning on the way
+    error_after_warnings(code, out, err, "the simplified Ikeda", "B/d = ", "far outside its fitted ranges")
+    assert "overflow encountered" not in err  # no numpy warning on the way
     # at the ship's own draft nothing changes: a finite estimate
     assert run(capsys, *IKEDA, "--draft", "2.15")[0] == 0
+
+
+def test_a_mathieu_equation_too_stiff_for_the_kernel_is_an_error_not_a_hang(capsys, tmp_path):
+    """`mathieu intervals --damping-ratio 1000000000` (and h or w_e/w4 far beyond a ship's, from a
+    flag or a file) asked the Hill kernel for some 1e10 segments per period: hours, at 100 % CPU."""
+    for args in (["intervals", "--h", "0.3", "--damping-ratio", "1000000000"], ["intervals", "--h", "0.3", "--min", "1e-30"],
+                 ["threshold", "--frequency-ratio", "2", "--h-max", "1e30"]):
+        error_after_warnings(*run(capsys, "mathieu", *args), "Mathieu equation", "segments per period", "at most 10000")
+    study = tmp_path / "s.toml"
+    study.write_text(SHIP.replace("roll_damping_ratio = 0.05", "roll_damping_ratio = 1e30"))
+    error_after_warnings(*run(capsys, "mathieu", "params", study), "Mathieu equation", "segments per period")
+    # a heavily overdamped ship still computes: no band
+    code, out, _ = run(capsys, "mathieu", "intervals", "--h", "0.3", "--damping-ratio", "5", "--json")
+    assert code == 0 and json.loads(out)["intervals"] == []

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shiproll.errors import ShiprollInputError
 from shiproll.solvers._hill_kernel import hill_monodromy_batch, hill_monodromy_serial
 
 PARALLEL_FROM = 64  # points: below this the serial kernel is faster than starting the thread pool
@@ -28,12 +29,28 @@ class HillSettings:
 DEFAULT_SETTINGS = HillSettings()
 
 
+MAX_SEGMENTS = 10_000  # per period: a ship's equation needs about 50; a damping ratio of 1e9 would need 1e10
+
+
 def monodromy(c, p, r, settings: HillSettings = DEFAULT_SETTINGS) -> np.ndarray:
-    """Monodromy matrices, shape ``broadcast(c, p, r).shape + (2, 2)``; NaN where any input is NaN."""
+    """Monodromy matrices, shape ``broadcast(c, p, r).shape + (2, 2)``; NaN where any input is NaN.
+
+    The kernel's segments per period grow with sqrt(|p| + |r|) + |c|; coefficients that would need
+    more than :data:`MAX_SEGMENTS` (a damping ratio, GM variation or frequency ratio far beyond any
+    ship's, which would run for hours) are a :class:`ShiprollInputError`.
+    """
     c, p, r = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (c, p, r)))
     shape = c.shape
     flat = [np.ascontiguousarray(x.ravel()) for x in (c, p, r)]
     valid = np.isfinite(flat[0]) & np.isfinite(flat[1]) & np.isfinite(flat[2])
+    # the kernel's _segments_needed, before it runs
+    segments = 2 * np.pi * (np.sqrt(np.abs(flat[1]) + np.abs(flat[2])) + np.abs(flat[0])) / settings.phase_per_segment
+    if np.any(segments[valid] > MAX_SEGMENTS):
+        i = np.flatnonzero(valid & (segments > MAX_SEGMENTS))[0]
+        raise ShiprollInputError(
+            f"the Mathieu equation y'' + c y' + (p + r cos s) y = 0 at c = {flat[0][i]:.4g}, p = {flat[1][i]:.4g}, "
+            f"r = {flat[2][i]:.4g} needs {segments[i]:.3g} integration segments per period (at most {MAX_SEGMENTS}): "
+            "a damping ratio, GM variation or frequency ratio far beyond any ship's")
     out = np.full((flat[0].size, 2, 2), np.nan)
     if valid.any():
         kernel = hill_monodromy_batch if valid.sum() >= PARALLEL_FROM else hill_monodromy_serial
