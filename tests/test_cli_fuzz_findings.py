@@ -65,3 +65,19 @@ def test_a_mathieu_equation_too_stiff_for_the_kernel_is_an_error_not_a_hang(caps
     # a heavily overdamped ship still computes: no band
     code, out, _ = run(capsys, "mathieu", "intervals", "--h", "0.3", "--damping-ratio", "5", "--json")
     assert code == 0 and json.loads(out)["intervals"] == []
+
+
+def test_a_billion_points_on_an_axis_is_an_error_not_a_memory_error(capsys, tmp_path):
+    """`tank response --frequencies 0.1:3.2:1000000000` and `map --frequency-ratio 2.0:2.4:1000000000`
+    asked numpy for 7.45 GiB (MemoryError) or ran for ever; so did a sweep config's [grid]."""
+    one_line_error(*run(capsys, "tank", "response", "--preset", "omae2011", "--frequencies", "0.1:3.2:1000000000"),
+                   "--frequencies", "COUNT <= 10000", "1000000000")
+    one_line_error(*run(capsys, "map", "--preset", "trawler", "--frequency-ratio", "2.0:2.4:1000000000"),
+                   "--frequency-ratio", "N <= 10000", "1000000000")
+    config = tmp_path / "sweep.toml"
+    config.write_text('preset = "trawler"\n[sweep]\n"tank.tuning" = [1.0]\n[grid]\nwave_amplitude = "0.1:1.0:10001"\n')
+    one_line_error(*run(capsys, "sweep", config, "--out", tmp_path / "s.zarr"), "wave_amplitude", "N <= 10000", "10001")
+    for angles in ("0:80:1e-9", "0:80000000000:1"):  # hull gz --angles START:STOP:STEP: 8e10 heels, 596 GiB
+        one_line_error(*run(capsys, "hull", "gz", "--preset", "trawler-hull", "--angles", angles), "--angles",
+                       "at most 10000 heel angles", "8e+10 angles")
+    assert run(capsys, "tank", "response", "--preset", "omae2011", "--frequencies", "0.1:3.2:10000", "--json")[0] == 0

@@ -195,8 +195,12 @@ class Axis:
         return np.linspace(self.lo, self.hi, self.n)
 
 
+MAX_AXIS_POINTS = 10_000  # an axis of a map or a scan: 10^9 asked for 8 GB before any work
+
+
 def parse_axis(value, name: str, source: str, *, ge: float | None = None, gt: float | None = None) -> Axis:
-    """``[lo, hi, n]`` (a file) or ``"lo:hi:n"`` (a flag) with n >= 1 and lo <= hi (lo == hi needs n == 1)."""
+    """``[lo, hi, n]`` (a file) or ``"lo:hi:n"`` (a flag) with 1 <= n <= :data:`MAX_AXIS_POINTS` and
+    lo <= hi (lo == hi needs n == 1)."""
     parts = value.split(":") if isinstance(value, str) else value
     if not isinstance(parts, (list, tuple)) or len(parts) != 3:
         raise ShiprollInputError(f"{source}: {name}: expected LO:HI:N, received {value!r}")
@@ -209,6 +213,8 @@ def parse_axis(value, name: str, source: str, *, ge: float | None = None, gt: fl
         raise ShiprollInputError(f"{source}: {name}: expected finite LO and HI, received {value!r}")
     if not isinstance(n, int) or n < 1:
         raise ShiprollInputError(f"{source}: {name}: expected N >= 1 points, received {parts[2]!r}")
+    if n > MAX_AXIS_POINTS:
+        raise ShiprollInputError(f"{source}: {name}: expected N <= {MAX_AXIS_POINTS} points, received {parts[2]!r}")
     if lo > hi:
         raise ShiprollInputError(f"{source}: {name}: expected LO <= HI, received {lo:g} > {hi:g}")
     if lo == hi and n > 1:

@@ -87,16 +87,18 @@ def _finite(value, flag):
 
 
 def _frequencies(spec, flag="--frequencies", unit="rad/s"):
-    """'start:stop:count' [``unit``] -> array."""
+    """'start:stop:count' [``unit``] -> array, at most :data:`MAX_AXIS_POINTS` values."""
     import numpy as np
+
+    from shiproll.descriptions.coupled import MAX_AXIS_POINTS
 
     try:
         start, stop, count = spec.split(":")
         start, stop, count = float(start), float(stop), int(count)
     except ValueError:
         raise ShiprollInputError(f"{flag}: expected START:STOP:COUNT in {unit}, received {spec!r}") from None
-    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop and count >= 2):
-        raise ShiprollInputError(f"{flag}: expected 0 < START < STOP and COUNT >= 2, received {spec!r}")
+    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop and 2 <= count <= MAX_AXIS_POINTS):
+        raise ShiprollInputError(f"{flag}: expected 0 < START < STOP and 2 <= COUNT <= {MAX_AXIS_POINTS}, received {spec!r}")
     return np.linspace(start, stop, count)
 
 

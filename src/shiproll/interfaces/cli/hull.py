@@ -156,6 +156,7 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
     """GZ curve to large heel, sinkage (and trim) balanced at each angle; in calm water or on a wave."""
     import numpy as np
 
+    from shiproll.descriptions.coupled import MAX_AXIS_POINTS
     from shiproll.studies.hull import gz_curve
 
     try:
@@ -164,6 +165,9 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
         raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
     if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
+    if (stop - start) / step + 1 > MAX_AXIS_POINTS:
+        raise ShiprollInputError(f"--angles: expected at most {MAX_AXIS_POINTS} heel angles, received {angles!r} "
+                                 f"({(stop - start) / step + 1:.4g} angles)")
     offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg)
     wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
     ds = gz_curve(offsets, kg, np.arange(start, stop + 0.5 * step, step), draft, displacement,
