@@ -81,3 +81,10 @@ def test_a_billion_points_on_an_axis_is_an_error_not_a_memory_error(capsys, tmp_
         one_line_error(*run(capsys, "hull", "gz", "--preset", "trawler-hull", "--angles", angles), "--angles",
                        "at most 10000 heel angles", "8e+10 angles")
     assert run(capsys, "tank", "response", "--preset", "omae2011", "--frequencies", "0.1:3.2:10000", "--json")[0] == 0
+
+
+def test_a_chart_of_a_billion_points_per_axis_is_an_error_not_a_memory_error(capsys):
+    """`mathieu chart --resolution 1000000000`: 7.45 GiB for one axis, MemoryError."""
+    one_line_error(*run(capsys, "mathieu", "chart", "--resolution", "1000000000"), "resolution", "8 to 2000",
+                   "received 1000000000")
+    one_line_error(*run(capsys, "mathieu", "chart", "--resolution", "2001"), "resolution", "8 to 2000")

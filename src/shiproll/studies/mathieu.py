@@ -28,6 +28,7 @@ from shiproll.studies.provenance import coordinate, provenance
 Progress = Callable[[int, int], None]
 
 H_MAX_DEFAULT = 4.0
+MAX_CHART_RESOLUTION = 2000  # per axis: 4 million monodromies, 25 times the default chart's
 
 
 def instability_margin(matrices: np.ndarray) -> np.ndarray:
@@ -380,6 +381,9 @@ class ChartAxes:
     @classmethod
     def default(cls, kind: str, resolution: int = 400):
         n = integer(resolution, "resolution", "chart", ge=8)
+        if n > MAX_CHART_RESOLUTION:
+            raise ShiprollInputError(f"chart: resolution: expected 8 to {MAX_CHART_RESOLUTION} grid points per axis, "
+                                     f"received {n}")
         if kind == "canonical":
             return cls(kind, np.linspace(-1.0, 20.0, n), np.linspace(0.0, 12.0, n))
         if kind == "ship":
