@@ -88,3 +88,19 @@ def test_a_chart_of_a_billion_points_per_axis_is_an_error_not_a_memory_error(cap
     one_line_error(*run(capsys, "mathieu", "chart", "--resolution", "1000000000"), "resolution", "8 to 2000",
                    "received 1000000000")
     one_line_error(*run(capsys, "mathieu", "chart", "--resolution", "2001"), "resolution", "8 to 2000")
+
+
+def test_a_model_whose_map_or_simulation_is_not_a_table_in_a_sweep_or_design(capsys, tmp_path):
+    """`map = []` (or `simulation = 1.0`) in the model file of a sweep or design config: a TypeError
+    (an AttributeError) where the config's [grid] and [simulation] went into the model's tables."""
+    model = preset_path("trawler", "coupled model").read_text()
+    (tmp_path / "trawler_hull.toml").write_text(preset_path("trawler-hull").read_text())
+    config = tmp_path / "sweep.toml"
+    config.write_text('model = "model.toml"\n[sweep]\n"tank.tuning" = [1.0]\n[grid]\nwave_amplitude = "0.1:1.0:2"\n')
+    design = tmp_path / "design.toml"
+    design.write_text('model = "model.toml"\n[design]\ntuning = [0.9, 1.1]\nmass_ratio = [0.02, 0.03]\ndamping = [0.2, 0.2]\n')
+    for name, value in (("map", "[]"), ("simulation", "1.0")):  # at the top of the file, its table renamed
+        (tmp_path / "model.toml").write_text(f"{name} = {value}\n" + model.replace(f"[{name}]\n", f"[old_{name}]\n"))
+        section = f"[{name}]"
+        one_line_error(*run(capsys, "sweep", config, "--out", tmp_path / "s.zarr"), "model.toml", section, "must be a table")
+        one_line_error(*run(capsys, "design", design), "model.toml", section, "must be a table")

@@ -226,6 +226,9 @@ def sweep_config_from(data: dict, path: Path, default_method: str = "time-domain
     config's, or one built by another config such as a design search's)."""
     source, model_path = _model_source(data, path)
     model_data = read_toml(model_path)
+    for name in ("map", "simulation"):  # the model's own tables, which take the config's values below
+        if not isinstance(model_data.get(name, {}), dict):
+            raise ShiprollInputError(f"{model_path}: [{name}] must be a table, received {model_data[name]!r}")
     grid = _table(data, "grid", GRID_KEYS, path)
     for name, value in grid.items():
         parse_axis(value, name, f"{path} [grid]", **({"gt": 0} if name == "frequency_ratio" else {"ge": 0}))
