@@ -104,3 +104,12 @@ def test_a_model_whose_map_or_simulation_is_not_a_table_in_a_sweep_or_design(cap
         section = f"[{name}]"
         one_line_error(*run(capsys, "sweep", config, "--out", tmp_path / "s.zarr"), "model.toml", section, "must be a table")
         one_line_error(*run(capsys, "design", design), "model.toml", section, "must be a table")
+
+
+def test_band_edges_whose_margin_lost_its_sign_are_an_error_not_a_brentq_valueerror(capsys):
+    """`mathieu intervals --h 180`: margins of 1e50 and more change sign between scan samples by
+    rounding alone, and Brent's method, given the same points again, raised ValueError."""
+    one_line_error(*run(capsys, "mathieu", "intervals", "--h", "180", "--damping-ratio", "0.05"),
+                   "instability margin lost its sign to rounding", "GM variation h")
+    code, out, _ = run(capsys, "mathieu", "intervals", "--h", "0.3", "--damping-ratio", "0.05", "--json")
+    assert code == 0 and len(json.loads(out)["intervals"]) >= 1  # the first tongue near w_e = 2 w4 still found

@@ -173,6 +173,12 @@ def _unstable_bands(margin_of, grid: np.ndarray) -> list[tuple[float, float]]:
         return float(margin_of(u))
 
     def edge(a, b):
+        fa, fb = f(a), f(b)
+        if not fa * fb <= 0:  # the scan saw a sign change that the same margins, recomputed, do not have
+            raise ShiprollInputError(
+                f"the Mathieu instability margin lost its sign to rounding (margins {fa:.3g} and {fb:.3g}, up to "
+                f"{np.nanmax(np.abs(margin)):.3g} on the scan: multipliers too large to tell stable from unstable); "
+                "the GM variation h is far beyond a ship's, give a smaller one")
         return brentq(f, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
 
     bands = []
