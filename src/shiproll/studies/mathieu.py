@@ -28,6 +28,7 @@ from shiproll.studies.provenance import coordinate, provenance
 Progress = Callable[[int, int], None]
 
 H_MAX_DEFAULT = 4.0
+MAX_CHART_RESOLUTION = 2000  # per axis: 4 million monodromies, 25 times the default chart's
 
 
 def instability_margin(matrices: np.ndarray) -> np.ndarray:
@@ -172,6 +173,12 @@ def _unstable_bands(margin_of, grid: np.ndarray) -> list[tuple[float, float]]:
         return float(margin_of(u))
 
     def edge(a, b):
+        fa, fb = f(a), f(b)
+        if not fa * fb <= 0:  # the scan saw a sign change that the same margins, recomputed, do not have
+            raise ShiprollInputError(
+                f"the Mathieu instability margin lost its sign to rounding (margins {fa:.3g} and {fb:.3g}, up to "
+                f"{np.nanmax(np.abs(margin)):.3g} on the scan: multipliers too large to tell stable from unstable); "
+                "the GM variation h is far beyond a ship's, give a smaller one")
         return brentq(f, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
 
     bands = []
@@ -380,6 +387,9 @@ class ChartAxes:
     @classmethod
     def default(cls, kind: str, resolution: int = 400):
         n = integer(resolution, "resolution", "chart", ge=8)
+        if n > MAX_CHART_RESOLUTION:
+            raise ShiprollInputError(f"chart: resolution: expected 8 to {MAX_CHART_RESOLUTION} grid points per axis, "
+                                     f"received {n}")
         if kind == "canonical":
             return cls(kind, np.linspace(-1.0, 20.0, n), np.linspace(0.0, 12.0, n))
         if kind == "ship":

@@ -158,6 +158,7 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
     """GZ curve to large heel, sinkage (and trim) balanced at each angle; in calm water or on a wave."""
     import numpy as np
 
+    from shiproll.descriptions.coupled import MAX_AXIS_POINTS
     from shiproll.studies.hull import gz_curve
 
     try:
@@ -166,6 +167,9 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
         raise ShiprollInputError(f"--angles: expected START:STOP:STEP in degrees, received {angles!r}") from None
     if not (step > 0 and stop >= start and math.isfinite(start + stop + step)):
         raise ShiprollInputError(f"--angles: expected STEP > 0 and STOP >= START, received {angles!r}")
+    if (stop - start) / step + 1 > MAX_AXIS_POINTS:
+        raise ShiprollInputError(f"--angles: expected at most {MAX_AXIS_POINTS} heel angles, received {angles!r} "
+                                 f"({(stop - start) / step + 1:.4g} angles)")
     offsets, draft, displacement, kg, trim = _loaded_hull(file, preset, draft, displacement, kg, density, trim_deg)
     wave = _wave_profile(offsets, wave_length, wave_height, crest_x)
     _positive(density, "--density")
@@ -251,13 +255,16 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_
 @click.option("--out", type=click.Path(path_type=Path), required=True, help="The mesh file to write (.stl).")
 def hull_mesh(file, preset, girth_points, out):
     """Write the closed triangulated surface of an offsets hull (STL), e.g. for the mesh path or BEM."""
-    from shiproll.descriptions.hull import mesh_from_offsets
+    from shiproll.descriptions.hull import MAX_GIRTH_POINTS, mesh_from_offsets
     from shiproll.interfaces.output import check_out_path
     from shiproll.models.mesh_hydrostatics import MeshGeometry
 
     offsets, _ = _hull_input(file, preset)
     if not hasattr(offsets, "sections"):
         raise ShiprollInputError("hull mesh needs offsets (CSV, [hull] TOML or preset), not a mesh")
+    if girth_points is not None and not 1 <= girth_points <= MAX_GIRTH_POINTS:
+        raise ShiprollInputError(f"--girth-points: expected 1 to {MAX_GIRTH_POINTS} points per half-section, "
+                                 f"received {girth_points}")
     try:
         surface = mesh_from_offsets(offsets, girth_points)
     except ShiprollInputError as exc:
