@@ -2,6 +2,7 @@
 gave a traceback, a hang or an exit code other than 0 or 2, and the one-line error it gives now."""
 
 import json
+import re
 
 from shiproll.descriptions.presets import preset_path
 
@@ -113,3 +114,32 @@ def test_band_edges_whose_margin_lost_its_sign_are_an_error_not_a_brentq_valueer
                    "instability margin lost its sign to rounding", "GM variation h")
     code, out, _ = run(capsys, "mathieu", "intervals", "--h", "0.3", "--damping-ratio", "0.05", "--json")
     assert code == 0 and len(json.loads(out)["intervals"]) >= 1  # the first tongue near w_e = 2 w4 still found
+
+
+def test_a_linear_set_that_is_not_a_name(capsys, tmp_path):
+    """`set = {value = 1.0}` in a linear-model file: the membership test of a table raised TypeError."""
+    linear = tmp_path / "linear.toml"
+    text = (preset_path("trawler").parent / "antisymmetric_example.toml").read_text()
+    linear.write_text(text.replace('set = "antisymmetric"', "set = {value = 1.0}"))
+    assert "set = {value = 1.0}" in linear.read_text()
+    one_line_error(*run(capsys, "linear", linear, "--out", tmp_path / "linear.csv"), "linear.toml", "set",
+                   "expected 'antisymmetric' or 'symmetric'", "received {'value': 1.0}")
+
+
+def test_a_design_search_with_no_feasible_design_prints_its_summary(capsys, tmp_path):
+    """A hull loaded to KG 0.37 m (GM about 2.7 m): no tank within the bounds can be tuned to its roll
+    under the deadweight limit, so no map runs; the text summary formatted the missing unstable area
+    without tank (None) and raised TypeError. Now: exit 0, "none" in the text, null in the JSON."""
+    hull = preset_path("trawler-hull").read_text()
+    (tmp_path / "trawler_hull.toml").write_text(re.sub(r"^kg = .*$", "kg = 0.37", hull, count=1, flags=re.M))
+    (tmp_path / "model.toml").write_text(preset_path("trawler", "coupled model").read_text())
+    design = tmp_path / "design.toml"
+    design.write_text('model = "model.toml"\n[grid]\nfrequency_ratio = "2.0:2.4:2"\nwave_amplitude = "0.2:0.6:2"\n'
+                      '[design]\ntuning = [0.9, 1.1]\nmass_ratio = [0.02, 0.03]\ndamping = [0.2, 0.2]\n'
+                      "froude_numbers = [0.3]\npoints = 2\nrefine = 0\n")
+    code, out, err = run(capsys, "design", design)
+    assert code == 0 and "Traceback" not in err, err
+    assert "no feasible design" in out and "unstable area none with the tank, none without" in out, out
+    code, out, err = run(capsys, "design", design, "--json")
+    summary = json.loads(out)
+    assert code == 0 and summary["best"] is None and summary["per_speed"][0]["unstable_area_without_tank"] is None

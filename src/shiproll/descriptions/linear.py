@@ -47,7 +47,7 @@ class LinearSystem:
     @classmethod
     def from_mapping(cls, m: dict, source: str):
         kind = m.get("set", "antisymmetric")
-        if kind not in SETS:
+        if not isinstance(kind, str) or kind not in SETS:
             raise ShiprollInputError(f"{source}: set: expected 'antisymmetric' or 'symmetric', received {kind!r}")
         for key in ("mass", "damping", "stiffness"):
             if key not in m:

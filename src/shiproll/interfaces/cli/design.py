@@ -7,6 +7,11 @@ from shiproll.interfaces.cli._common import (INPUT_FILE, _emit, _note, _progress
 from shiproll.interfaces.cli.coupled import _plot_option
 
 
+def _shown(value, unit: str = "") -> str:
+    """A summary number as text: "none" where there is none (no map was run for it)."""
+    return "none" if value is None else f"{value:.4g}{unit}"
+
+
 def design_lines(summary: dict) -> list[str]:
     """The search's result as a few lines of text."""
     lines = [f"{summary['maps_computed']} maps, {summary['designs_evaluated']} designs evaluated "
@@ -16,21 +21,19 @@ def design_lines(summary: dict) -> list[str]:
         lines.append("no feasible design within the bounds and the deadweight limit")
     else:
         lines.append(f"best: w_t/w4 = {best['tuning_ratio']:.4g}, mass ratio {best['mass_ratio']:.4g} "
-                     f"({best['fluid_mass_t']:.4g} t), eta_t = {best['damping_ratio']:.4g}: {best['objective']:.4g} {unit} "
-                     f"against {summary['no_tank_objective']:.4g} {unit} without tank")
+                     f"({best['fluid_mass_t']:.4g} t), eta_t = {best['damping_ratio']:.4g}: {_shown(best['objective'])} {unit} "
+                     f"against {_shown(summary['no_tank_objective'])} {unit} without tank")
     for row in summary["per_speed"]:
-        best_area = "none" if row["unstable_area_best"] is None else f"{row['unstable_area_best']:.4g} m"
         reduction = "" if row["reduction"] is None else f" ({row['reduction']:.3g} % less)"
         growth = ""
         if row["largest_growth_rate_without_tank"] is not None:  # Floquet maps
-            with_tank = row["largest_growth_rate_best"]
-            best_growth = "none" if with_tank is None else f"{with_tank:.4g} 1/s"
-            growth = (f"; largest growth rate {best_growth} with the tank, "
-                      f"{row['largest_growth_rate_without_tank']:.4g} 1/s without")
-        lines.append(f"  Fn {row['froude_number']:g}: unstable area {best_area} with the tank, "
-                     f"{row['unstable_area_without_tank']:.4g} m without{reduction}{growth}")
+            growth = (f"; largest growth rate {_shown(row['largest_growth_rate_best'], ' 1/s')} with the tank, "
+                      f"{_shown(row['largest_growth_rate_without_tank'], ' 1/s')} without")
+        lines.append(f"  Fn {row['froude_number']:g}: unstable area {_shown(row['unstable_area_best'], ' m')} with the tank, "
+                     f"{_shown(row['unstable_area_without_tank'], ' m')} without{reduction}{growth}")
     lines.append(f"trade-off (fluid mass [t]: least objective with at most that mass [{unit}]):")
-    lines += [f"  {row['fluid_mass'] / 1000:.4g}: {row['front_objective']:.4g}" for row in summary["trade_off"]]
+    lines += [f"  {_shown(None if row['fluid_mass'] is None else row['fluid_mass'] / 1000)}: {_shown(row['front_objective'])}"
+              for row in summary["trade_off"]]
     return lines
 
 
