@@ -153,9 +153,9 @@ def test_long_wave_trim_of_a_box_against_its_closed_form(kg, ratio):
 
 
 def test_a_root_that_is_not_a_balance_is_refused(monkeypatch, loading, statics):
-    """A Newton-type solve that stops near the balance (1e-5 m off in level: volume residual 7e-6) and
-    calls it converged: the result must not be taken, whatever the solver's flag; the balance given is
-    the independent one."""
+    """A Newton-type solve that stops near the balance (1e-5 m off in level: volume residual 7e-6; or
+    at the right volume 0.5 deg off in trim) and calls it converged: the result must not be taken,
+    whatever the solver's flag; the balance given is the independent one."""
     geom, ref = hs.HullGeometry(loading.offsets), ShapelyHull(loading.offsets)
     volume, lcg, kg, heel = statics["volume"], statics["lcb"], loading.kg, math.radians(0.25)
     wave = WaveProfile(103.655, 3.464, 31.0)
@@ -167,6 +167,15 @@ def test_a_root_that_is_not_a_balance_is_refused(monkeypatch, loading, statics):
         return scipy.optimize.OptimizeResult(x=near.copy(), success=True, message="converged")
 
     monkeypatch.setattr(hs, "root", stops_near)
+    found = hs.balance(geom, volume, heel, lcg, kg, True, [statics["draft"], 0.0], wave)
+    np.testing.assert_allclose(found, expected, rtol=0, atol=1e-10)
+    # one residual held and not the other: the volume floated exactly at a trim 0.5 deg off the balance
+    trim = expected[1] + math.radians(0.5)
+    level = brentq(lambda d: residuals(ref, volume, heel, lcg, kg, wave, d, trim)[0], expected[0] - 1.0,
+                   expected[0] + 1.0, xtol=1e-14)
+    near = np.array([level, trim])
+    volume_error, lever_error = residuals(ref, volume, heel, lcg, kg, wave, *near)
+    assert abs(volume_error) < 1e-10 < abs(lever_error)
     found = hs.balance(geom, volume, heel, lcg, kg, True, [statics["draft"], 0.0], wave)
     np.testing.assert_allclose(found, expected, rtol=0, atol=1e-10)
 
