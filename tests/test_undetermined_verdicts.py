@@ -49,7 +49,9 @@ def calm(ship):
 
 
 def _weights(draw, n):
-    raw = np.array(draw(st.lists(st.floats(0.0, 1.0), min_size=n, max_size=n)))
+    """Weights summing to 1, each 0 or at least 1/(1000 n): distinct sums of them differ by far more
+    than the rounding (1e-14) within which a sum on a limit counts as on it."""
+    raw = np.array(draw(st.lists(st.integers(0, 1000), min_size=n, max_size=n)), float)
     return raw / raw.sum() if raw.sum() > 0 else np.full(n, 1.0 / n)
 
 
@@ -188,8 +190,11 @@ def test_level2_bounds_and_verdict_against_every_assignment(monkeypatch, ship, c
               for drawn, low, high, tie in zip((x["r_pr1"], x["r_pr2"]), ("c1", "c2"), ("c1_upper", "c2_upper"), x["ties"])]
     if x["ties"] != ("drawn", "drawn"):
         ds = verdict(*limits)
-    on = lambda v, limit: limit if abs(v - limit) <= 1e-14 else v  # noqa: E731
-    safe = [on(c1, limits[0]) <= limits[0] or on(c2, limits[1]) <= limits[1] for c1, c2 in reachable]
+    def on(value, limit, tie):  # an enumerated value within rounding of a limit set on the code's bound is that bound
+        return limit if tie != "drawn" and abs(value - limit) <= 1e-14 else value
+
+    safe = [on(c1, limits[0], x["ties"][0]) <= limits[0] or on(c2, limits[1], x["ties"][1]) <= limits[1]
+            for c1, c2 in reachable]
     expected = "not vulnerable" if all(safe) else "vulnerable" if not any(safe) else "undetermined"
     event(f"{expected}, {'some' if n_open else 'no'} undetermined cases, limits {x['ties']}")
     assert str(ds["verdict"].values) == expected
