@@ -167,7 +167,8 @@ def test_the_commands_that_had_no_out_write_their_dataset(capsys, tmp_path, name
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             assert variable in ds and "units" in ds[variable].attrs and "shiproll_version" in ds.attrs
             versions = json.loads(ds.attrs["library_versions"])  # the bits depend on them
-            assert all(versions[name] == importlib.metadata.version(name) for name in ("numpy", "scipy", "numba"))
+            assert all(versions[name] == importlib.metadata.version(name)
+                       for name in ("numpy", "scipy", "numba", "xarray", "h5netcdf"))  # h5netcdf: the file's writer
             if ds[variable].ndim == 0 and variable in summary:
                 assert float(ds[variable]) == pytest.approx(summary[variable])
     else:

@@ -109,6 +109,23 @@ def test_a_folder_named_like_a_mesh_is_no_mesh(capsys, tmp_path):
                    "hull.stl", "received a folder")
 
 
+def test_a_file_behind_a_folder_that_may_not_be_entered(capsys, tmp_path, monkeypatch):
+    """pathlib's is_dir() raises PermissionError (it does not return False) for a path through a folder
+    without execute permission; as root the permission cannot be taken away, so the error is made."""
+    import pathlib
+
+    hull = tmp_path / "locked" / "hull.toml"
+
+    def refused(self):
+        if self == hull:
+            raise PermissionError(13, "Permission denied", str(self))
+        return original(self)
+
+    original = pathlib.Path.is_dir
+    monkeypatch.setattr(pathlib.Path, "is_dir", refused)
+    one_line_error(*run(capsys, "hull", "info", hull), str(hull), "cannot be read", "Permission denied")
+
+
 def test_files_named_inside_a_file_answer_the_same(capsys, tmp_path):
     """An offsets CSV named by a [hull] file, a gz_table named by a study: folder or binary, one line."""
     (tmp_path / "offsets").mkdir()
@@ -292,7 +309,7 @@ def test_a_coupled_map_over_a_wave_beyond_the_breaking_limit_is_an_error(capsys)
     assert 2 * 1.2 / length < 1 / 7 < 2 * 1.8 / length
     code, out, err = run(capsys, "map", "--preset", "trawler", "--frequency-ratio", "3.7:3.8:2", "--wave-amplitude",
                          "1.2:1.8:2", "--json")
-    one_line_error(code, out, err, "wave_amplitude", "breaking limit", f"{length:.4g} m wave")
+    one_line_error(code, out, err, "--wave-amplitude", "[grid] wave_amplitude", "breaking limit", f"{length:.4g} m wave")
     code, out, err = run(capsys, "map", "--preset", "trawler", "--frequency-ratio", "3.7:3.8:2", "--wave-amplitude",
                          "0.6:1.2:2", "--json", "--method", "floquet")
     assert code == 0, err
@@ -438,3 +455,11 @@ def test_a_loading_without_upright_stability_says_so_not_what_the_damping_needs(
     assert statics["gm"] < 0
     one_line_error(code, out, err.splitlines()[-1] + "\n", "kg", "GM > 0", f"GM = {statics['gm']:.4g} m",
                    "check the [hull] displacement (in kg)")
+
+
+def test_gm_wave_checks_its_crest_positions_before_its_output_path(capsys, tmp_path):
+    """--positions is checked before the progress bar (which checks --out first): a bad count is named
+    whatever --out is."""
+    args = ["hull", "gm-wave", "--preset", "trawler-hull", "--wave-length", "21", "--wave-height", "1", "--positions", "2"]
+    one_line_error(*run(capsys, *args, "--out", tmp_path / "gm.txt"), "--positions", "received 2")
+    one_line_error(*run(capsys, *args), "--positions", "received 2")

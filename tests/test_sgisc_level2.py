@@ -338,13 +338,17 @@ def test_verdict_from_the_bounds_of_c1_and_c2(c1, c2, verdict):
     check settles it; otherwise the undetermined cases decide and the verdict says so."""
     from shiproll.studies.sgisc_level2 import _verdict
 
-    found, note = _verdict(c1, c2, CONSTANTS)
+    determined = c1[0] == c1[1] and c2[0] == c2[1]
+    found, note = _verdict(c1, c2, CONSTANTS, determined)
     assert found == verdict
-    if c1[0] == c1[1] and c2[0] == c2[1]:
+    if determined:
         assert note == "every case determined"
     else:
         assert note.startswith("the undetermined cases decide" if verdict == "undetermined" else
                                "the undetermined cases cannot change")
+    # an undetermined case of weight 0 leaves the bounds equal, and is still said to be undetermined
+    if determined:
+        assert _verdict(c1, c2, CONSTANTS, False)[1].startswith("the undetermined cases cannot change")
 
 
 def _without_balance(tables, case: int):

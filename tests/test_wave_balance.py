@@ -12,7 +12,7 @@ import scipy.optimize
 from shiproll.descriptions.files import load_study
 from shiproll.descriptions.presets import preset_path
 from shiproll.descriptions.sgisc import load_parametric_roll_level2_constants
-from shiproll.descriptions.waves import WaveProfile
+from shiproll.descriptions.waves import BREAKING_STEEPNESS, WaveProfile
 from shiproll.models import hydrostatics as hs
 from shiproll.studies.hull import gm_along_wave
 
@@ -55,7 +55,7 @@ def test_gm_found_on_every_level2_wave_case(loading, statics, kg_shift):
             assert np.max(np.abs(ds["gm"].values - calm)) < 0.01
 
 
-@pytest.mark.parametrize("steepness", [1 / 20, 1 / 10, hs.BREAKING_STEEPNESS])
+@pytest.mark.parametrize("steepness", [1 / 20, 1 / 10, BREAKING_STEEPNESS])
 def test_balance_holds_up_to_the_breaking_steepness(geom, loading, statics, steepness):
     """Waves 0.5 L to 16 L long, H / lambda up to 1/7, five crest positions, heels 0 to 80 deg: the
     balance is found and its residuals (recomputed here) are below the tolerance."""

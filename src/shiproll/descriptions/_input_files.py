@@ -14,9 +14,13 @@ def check_input_file(path, flag: str | None = None) -> Path:
     it (and the ``flag`` that gave it, if any)."""
     path = Path(path)
     where = f"{flag}: {path}" if flag else f"{path}"
-    if path.is_dir():
+    try:
+        is_dir, exists = path.is_dir(), path.exists()
+    except OSError as exc:  # a folder on the way that may not be entered: pathlib raises, not False
+        raise ShiprollInputError(f"{where}: cannot be read: {exc.strerror or exc}") from None
+    if is_dir:
         raise ShiprollInputError(f"{where}: expected a file, received a folder")
-    if not path.exists():
+    if not exists:
         raise ShiprollInputError(f"{where}: file not found")
     return path
 

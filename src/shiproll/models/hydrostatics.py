@@ -17,7 +17,6 @@ from scipy.optimize import brentq, root
 
 from shiproll.descriptions.constants import SEA_WATER_DENSITY
 from shiproll.descriptions.hull import HullOffsets
-from shiproll.descriptions.waves import BREAKING_STEEPNESS  # noqa: F401  (balances are promised up to it; tests read it here)
 from shiproll.errors import ShiprollInputError
 
 
@@ -233,7 +232,10 @@ def water_levels(geom, d, wave):
     return d if wave is None else d + wave.elevation(geom.x)
 
 
-MAX_WAVE_TRIM = math.radians(45.0)  # a balance trimmed further is a spurious root (the ship on its end), not the ship afloat
+# The trim bound of a balance on a wave: the steepest wave's slope, atan(pi / 7) = 24 deg, turned further by
+# 1 / (1 - (KG - KB) / BM_L) (a few % on a ship) stays well inside it; the other roots of the lever, near
+# +-87 deg, are the ship standing on its end
+MAX_WAVE_TRIM = math.radians(45.0)
 BALANCE_TOLERANCE = 1e-10  # |V / V_0 - 1| and |longitudinal lever| / L at which a sinkage-trim balance holds
 TRIM_SCAN_STEP = math.radians(1.0)  # the bracketed search's step in trim from its start to a sign change
 
@@ -252,6 +254,9 @@ def _level_for_volume(geom, volume, heel, trim, x_ref, wave, start):
     step = max(geom.depth - geom.bottom, 1e-3 * geom.length)
     lo, hi = start - step, start + step
     f_lo, f_hi = excess(lo), excess(hi)
+    if not (math.isfinite(f_lo) and math.isfinite(f_hi)):  # a NaN level or wave: no bracket will ever hold
+        raise FloatingPointError(f"the immersed volume is not a number near level {start:.6g} m (a wave or level "
+                                 "that is not finite)")
     for _ in range(60):
         if f_lo <= 0.0 <= f_hi:
             break
@@ -307,7 +312,7 @@ def balance_bracketed(geom, volume, heel, lcg, kg, wave=None, start_trim: float 
 
     def lever(trim):
         d = _level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
-        level[0] = d  # the next trim starts from this level (continuation)
+        level[0] = d  # the next trim's bracket starts from the last level found (near it: the scan steps 1 deg)
         return _balance_residuals(geom, volume, heel, lcg, kg, wave, d, trim)[1]
 
     t0 = min(max(start_trim, -MAX_WAVE_TRIM + TRIM_SCAN_STEP), MAX_WAVE_TRIM - TRIM_SCAN_STEP)
@@ -363,13 +368,13 @@ def balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
         return [imm.volume / volume - 1.0, lever / geom.length]
 
     starts = [list(guess)]
-    if wave is not None:
-        level, trim = _surface_following_guess(geom, lcg, guess, wave)
-        starts += [[level, trim], [guess[0], trim]]
+    riding = None if wave is None else _surface_following_guess(geom, lcg, guess, wave)
+    if riding is not None:
+        starts += [list(riding), [guess[0], riding[1]]]
     for start in starts:
         sol = root(equations, start, method="hybr", options={"xtol": 1e-12})
         d, trim = float(sol.x[0]), float(sol.x[1])
         if _holds(geom, volume, heel, lcg, kg, wave, d, trim):
             return d, trim
-    start_level, start_trim = (guess[0], guess[1]) if wave is None else _surface_following_guess(geom, lcg, guess, wave)
+    start_level, start_trim = (guess[0], guess[1]) if riding is None else riding
     return balance_bracketed(geom, volume, heel, lcg, kg, wave, start_trim, start_level)

@@ -293,7 +293,10 @@ def parameter_columns(model: CoupledModel, frequency_ratio, amplitude, froude_nu
     steep = np.flatnonzero(2.0 * amp > BREAKING_STEEPNESS * wave_length) if model.hull else np.array([], int)
     if steep.size:
         i = steep[np.argmax(2.0 * amp[steep] / wave_length[steep])]
-        raise ShiprollInputError(f"wave_amplitude: A_w = {amp[i]:.4g} m on the {wave_length[i]:.4g} m wave met at w_e / w4 = "
+        # named by what a user gives it in: --wave-amplitude of the command, [grid] wave_amplitude or
+        # [waves] amplitude of a file
+        raise ShiprollInputError(f"wave amplitude (--wave-amplitude, [grid] wave_amplitude or [waves] amplitude): A_w = "
+                                 f"{amp[i]:.4g} m on the {wave_length[i]:.4g} m wave met at w_e / w4 = "
                                  f"{ratio[i]:.4g} is a wave steeper than the breaking limit H / lambda = 1/7 (H = "
                                  f"{2 * amp[i]:.4g} m): lower the amplitudes or the frequency ratios")
     p = np.zeros((kernel.N_PARAMETERS, ratio.size))

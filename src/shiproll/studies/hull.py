@@ -140,6 +140,14 @@ def gm_on_wave(offsets: HullOffsets, kg: float, wave: WaveProfile, draft: float 
         return math.nan
 
 
+def check_crest_positions(positions: int) -> None:
+    """One-line error unless ``positions`` is a count of crest positions :func:`gm_along_wave` takes (the
+    command line checks it before its progress bar, which first checks the output path)."""
+    if not MIN_CREST_POSITIONS <= positions <= MAX_CREST_POSITIONS:
+        raise ShiprollInputError(f"positions (--positions): expected {MIN_CREST_POSITIONS} to {MAX_CREST_POSITIONS} "
+                                 f"crest positions over one wave length, received {positions}")
+
+
 def gm_along_wave(offsets: HullOffsets, kg: float, wave_length: float, wave_height: float, positions: int = 24,
                   draft: float | None = None, displacement: float | None = None, density: float = SEA_WATER_DENSITY,
                   smith: bool = False, progress=None) -> xr.Dataset:
@@ -157,9 +165,7 @@ def gm_along_wave(offsets: HullOffsets, kg: float, wave_length: float, wave_heig
     resolve the first harmonic). A crest position at which no balance exists is NaN, listed in attr
     ``problems``; the mean and the harmonics are then NaN too.
     """
-    if not MIN_CREST_POSITIONS <= positions <= MAX_CREST_POSITIONS:
-        raise ShiprollInputError(f"positions (--positions): expected {MIN_CREST_POSITIONS} to {MAX_CREST_POSITIONS} "
-                                 f"crest positions over one wave length, received {positions}")
+    check_crest_positions(positions)
     crests = np.linspace(0.0, wave_length, positions, endpoint=False)
     factors = None
     if smith:

@@ -2,6 +2,7 @@
 
 import dataclasses
 import datetime
+import functools
 import importlib.metadata
 import json
 import platform
@@ -27,19 +28,28 @@ def _plain(value):
     return value
 
 
-CORE_LIBRARIES = ("numpy", "scipy", "numba", "xarray")  # every result's bits depend on these
-OPTIONAL_LIBRARIES = ("capytaine", "dask", "distributed", "zarr", "trimesh", "h5netcdf")  # recorded where used
+# every result's bits depend on these; h5netcdf and zarr write the files (listed whether or not this
+# process has imported them yet: provenance is taken before the file is written)
+CORE_LIBRARIES = ("numpy", "scipy", "numba", "xarray", "h5netcdf", "zarr")
+# recorded where this process has imported them (xarray itself imports dask when it writes a file, so a
+# dask listed is one present, not necessarily one that computed the result)
+OPTIONAL_LIBRARIES = ("capytaine", "dask", "distributed", "trimesh")
+
+
+@functools.lru_cache(maxsize=None)
+def _version(name: str) -> str:
+    try:
+        return importlib.metadata.version(name)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
 
 
 def library_versions() -> str:
-    """JSON text of the versions behind a result: Python, the core numerical libraries, and those of
-    the optional ones that this process has imported (used): a result's last bits depend on them."""
+    """JSON text of the versions behind a result: Python, the core numerical and file libraries, and
+    those of the optional ones that this process has imported: a result's last bits depend on them."""
     versions = {"python": platform.python_version()}
     for name in CORE_LIBRARIES + tuple(n for n in OPTIONAL_LIBRARIES if n in sys.modules):
-        try:
-            versions[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            versions[name] = "not installed"
+        versions[name] = _version(name)
     return json.dumps(versions, sort_keys=True)
 
 

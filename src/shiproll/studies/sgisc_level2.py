@@ -87,8 +87,8 @@ def _gz_on_wave_table(offsets, kg, displacement, length, height, crests) -> tupl
     fine = np.arange(0.0, math.radians(TABLE_HEELS_DEG[-1]) + 1e-12, math.radians(FINE_HEEL_STEP_DEG))
     table = np.full((len(crests), fine.size), np.nan)
     if last < 3:
-        return table, 0.0, (f"no balance on the {height:.3g} m wave beyond {TABLE_HEELS_DEG[max(last - 1, 0)]:g} deg: "
-                            "no GZ table for the roll")
+        where = "at any heel" if last == 0 else f"beyond {TABLE_HEELS_DEG[last - 1]:g} deg"
+        return table, 0.0, f"no balance on the {height:.3g} m wave {where}: no GZ table for the roll"
     heels = np.radians(TABLE_HEELS_DEG[:last])
     problem = "none" if last == ok.size else f"GZ on the {height:.3g} m wave ends at {math.degrees(heels[-1]):g} deg (no balance beyond)"
     # odd in heel: spline through the mirrored points so that the curve is smooth through upright
@@ -238,7 +238,7 @@ def level2_verdict(ship: HullShip, tables: Level2Tables, service_speed: float, *
     c2_bounds = np.array([_bounds(constants.sea_state_weights, exceeds[:, k]) for k in range(len(cases))])
     c2_case = c2_bounds[:, 0]
     c2, c2_upper = (float(b) for b in c2_bounds.mean(axis=0))
-    verdict, note = _verdict(c1_bounds, (c2, c2_upper), constants)
+    verdict, note = _verdict(c1_bounds, (c2, c2_upper), constants, bool(case_determined.all() and roll_determined.all()))
     undetermined = _undetermined_text(case_determined, roll_determined, tables, cases, constants)
     values = dict(b1=b1, b2=b2, b3=b3, bilge_keel_breadth=bilge_keel_breadth,
                   bilge_keel_length=bilge_keel_length, c1=c1_bounds[0], c1_upper=c1_bounds[1], c1_case=c1_case,
@@ -257,9 +257,11 @@ def _bounds(weights: np.ndarray, outcomes: np.ndarray) -> tuple[float, float]:
     return float(weights @ known), float(weights @ np.where(np.isfinite(outcomes), outcomes, 1.0))
 
 
-def _verdict(c1: tuple[float, float], c2: tuple[float, float], constants: ParametricRollLevel2Constants) -> tuple[str, str]:
+def _verdict(c1: tuple[float, float], c2: tuple[float, float], constants: ParametricRollLevel2Constants,
+             every_case_determined: bool) -> tuple[str, str]:
     """The Level 2 verdict from C1 and C2 known within (lower, upper), and a line on whether the
-    undetermined cases could change it. Not vulnerable when C1 <= R_PR1 or C2 <= R_PR2."""
+    undetermined cases could change it. Not vulnerable when C1 <= R_PR1 or C2 <= R_PR2. (Which cases
+    are undetermined is passed, not read from the bounds: a case of weight 0 leaves them equal.)"""
     def state(bounds, limit):
         lo, hi = bounds
         return "passes" if hi <= limit else "fails" if lo > limit else "open"
@@ -271,7 +273,7 @@ def _verdict(c1: tuple[float, float], c2: tuple[float, float], constants: Parame
         verdict = "vulnerable"
     else:
         verdict = "undetermined"
-    if c1[0] == c1[1] and c2[0] == c2[1]:
+    if every_case_determined:
         return verdict, "every case determined"
     parts = [f"C1 = {c1[0]:.4g} to {c1[1]:.4g} against R_PR1 = {constants.r_pr1:g}",
              f"C2 = {c2[0]:.4g} to {c2[1]:.4g} against R_PR2 = {constants.r_pr2:g}"]

@@ -414,8 +414,6 @@ def task_executor(config: SweepConfig, workers: int | None = None, scheduler: st
 
 def _template(config: SweepConfig, tasks) -> xr.Dataset:
     """The store before any task: every variable at its fill value, coordinates and attrs in place."""
-    import zarr  # noqa: F401  (the store's writer, imported before library_versions() so that it records it)
-
     ratios, amplitudes = grid_of(config)
     lead = config.parameters
     ds = _filled(_map_variables(config), ratios, amplitudes, lead)

@@ -179,7 +179,9 @@ def hull_gz(file, preset, draft, displacement, kg, density, trim_deg, angles, fr
     unbalanced = ds.attrs["unbalanced_heels"]
     if unbalanced == ds.sizes["heel"]:  # nothing to report: the loading cannot float on this wave at all
         where = f"on a wave {wave.height:g} m high and {wave.length:g} m long" if wave is not None else "in calm water"
-        raise ShiprollInputError(f"{'--wave-height' if wave is not None else '--angles'}: no balance in sinkage and trim "
+        # on a wave the wave is the likely cause; in calm water only the loading can be
+        raise ShiprollInputError(f"{'--wave-height' if wave is not None else '--displacement/--draft, --kg'}: no balance "
+                                 "in sinkage and trim "
                                  f"{where} at any heel ({ds.attrs['problems'].split('; ')[0]}); the hull would submerge "
                                  "or leave the water")
     if unbalanced:
@@ -233,12 +235,13 @@ def hull_gm_wave(file, preset, draft, displacement, kg, density, trim_deg, wave_
     drive other tongues). Half the range (max - min)/2 and the mean shift gm_mean - gm_calm are
     printed beside it.
     """
-    from shiproll.studies.hull import gm_along_wave
+    from shiproll.studies.hull import check_crest_positions, gm_along_wave
 
     offsets, draft, displacement, kg = _loaded_hull(file, preset, draft, displacement, kg, density, False)
     _no_trim(trim_deg, "gm-wave")
     wave = _wave(wave_length, wave_height)
     _positive(density, "--density")
+    check_crest_positions(positions)
     with _progress_factory()("GM along the wave") as progress:
         ds = gm_along_wave(offsets, kg, *wave, positions, draft, displacement, density, smith, progress=progress)
     _write_out(ds, out, "gm_along_wave")
