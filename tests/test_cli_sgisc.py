@@ -90,6 +90,7 @@ def test_the_verdict_against_kg_writes_its_figure(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and png.stat().st_size > 1000
     assert 2.5 < out["critical_kg_simplified"] < 2.8
+    assert out["undetermined_kgs_simplified"] == out["undetermined_kgs_alternative"] == "none"
     code = main(["sgisc", "parametric-roll", "--preset", "trawler-hull", "--plot", str(png)])
     err = capsys.readouterr().err
     assert code == 2 and "--against-kg" in err and err.count("\n") == 1

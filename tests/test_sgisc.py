@@ -164,7 +164,12 @@ def test_a_wave_without_a_balance_never_reads_not_vulnerable(monkeypatch):
     assert not _reads_not_vulnerable(ds["vulnerable"])
     assert "no balance" in ds.attrs["problems"] and "10 m" in ds.attrs["problems"]
     against = level1_against_kg(hull, [1.9, 2.0], draft=d)
-    assert not any(_reads_not_vulnerable(v) for v in against["vulnerable"].sel(route="alternative").values)
+    flags = against["vulnerable"].sel(route="alternative").values
+    assert not any(_reads_not_vulnerable(v) for v in flags)
+    # the KGs left undetermined are named, as at Level 2
+    named = against.attrs["undetermined_kgs_alternative"]
+    assert named == (", ".join(f"{k:g} m" for k, f in zip([1.9, 2.0], flags) if f == -1.0) or "none")
+    assert "2 m" in named
 
 
 def test_the_alternative_route_asked_for_on_a_flared_hull_is_smaller_than_the_simplified(trawler):

@@ -387,6 +387,21 @@ def test_undetermined_wave_cases_that_could_change_the_verdict(ship, tables):
     sweep = level2_against_kg(ship, [2.72, kg], SERVICE_SPEED, tables=_without_balance(tables, 6))
     np.testing.assert_array_equal(sweep["vulnerable"].values, [0.0, -1.0])
     assert sweep.attrs["undetermined_kgs"] == "2.96 m" and math.isnan(sweep.attrs["critical_kg"])
+    assert sweep.attrs["critical_kg_note"] == "no KG of the sweep shown vulnerable; the undetermined KG 2.96 m may be"
+
+
+def test_a_critical_kg_after_an_undetermined_kg_is_an_upper_bound():
+    """The first vulnerable KG is the critical one; an undetermined KG before it may be vulnerable too,
+    so the note says the critical KG is at most that; one after it changes nothing."""
+    from shiproll.studies.sgisc_level2 import _critical_kg_note
+
+    kgs = np.array([2.6, 2.7, 2.8, 2.9])
+    for flags, note in (([0, -1, 1, 1], "at most this: the undetermined KG 2.7 m before it may be vulnerable"),
+                        ([0, 1, -1, 1], "every KG before it determined"),
+                        ([0, 0, 0, -1], "no KG of the sweep shown vulnerable; the undetermined KG 2.9 m may be"),
+                        ([0, 0, 0, 0], "no KG of the sweep vulnerable, none undetermined")):
+        flags = np.array(flags, float)
+        assert _critical_kg_note(kgs, flags, np.flatnonzero(flags == 1.0)) == note
 
 
 def test_a_roll_that_reaches_a_gz_table_cut_short_is_undetermined(ship, tables):

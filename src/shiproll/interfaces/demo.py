@@ -209,6 +209,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
                                          "service_speed", "roll_period")},
         "undetermined": level2.attrs["undetermined"],
         "critical_kg": sweep2.attrs["critical_kg"],
+        "critical_kg_note": sweep2.attrs["critical_kg_note"],
         "roll_damping": level2.attrs["roll_damping"] + f" (outside the method's ranges: {level2.attrs['ikeda_outside_ranges']})",
         "sea_states": "the 16 wave cases of C1 as sea states (the circular's scatter table not at hand)",
         "constants": level2.attrs["constants_checked_against_the_circular"]}

@@ -261,6 +261,7 @@ def level1_against_kg(offsets: HullOffsets, kgs, draft: float | None = None, dis
     vulnerable = flags
     attrs = {}
     for r, route in enumerate(routes):
+        attrs[f"undetermined_kgs_{route}"] = ", ".join(f"{k:g} m" for k in kgs[flags[r] == -1.0]) or "none"
         excess = np.where(flags[r] == -1.0, np.nan, values["ratio"][r] - values["r_pr"][r])  # undetermined: no crossing
         cross = np.flatnonzero((excess[:-1] <= 0) & (excess[1:] > 0))
         attrs[f"critical_kg_{route}"] = (float(kgs[cross[0]] + (kgs[cross[0] + 1] - kgs[cross[0]]) * -excess[cross[0]]

@@ -467,8 +467,21 @@ def level2_against_kg(ship: HullShip, kgs, service_speed: float, *, bilge_keel_l
                             {"constants_file": constants.path}),
                "criteria": f"{constants.document}, Level 2", "r_pr1": constants.r_pr1, "r_pr2": constants.r_pr2,
                "critical_kg": float(kgs[hits[0]]) if hits.size else math.nan,
+               "critical_kg_note": _critical_kg_note(kgs, vulnerable, hits),
                "undetermined_kgs": ", ".join(f"{k:g} m" for k in open_kgs) or "none",
                "tables_kg": tables.kg})
+
+
+def _critical_kg_note(kgs, vulnerable, hits) -> str:
+    """Whether the critical KG (the first vulnerable one of the sweep) is certain: an undetermined KG
+    before it may be vulnerable already, so that the critical KG is then only an upper bound."""
+    before = kgs[: hits[0] if hits.size else kgs.size][vulnerable[: hits[0] if hits.size else kgs.size] == -1.0]
+    if not before.size:
+        return "every KG before it determined" if hits.size else "no KG of the sweep vulnerable, none undetermined"
+    kgs_text = ", ".join(f"{k:g} m" for k in before)
+    if hits.size:
+        return f"at most this: the undetermined KG {kgs_text} before it may be vulnerable"
+    return f"no KG of the sweep shown vulnerable; the undetermined KG {kgs_text} may be"
 
 
 def _check_inputs(ship, service_speed, bilge_keel_length, bilge_keel_breadth, damping_ratio) -> None:

@@ -150,7 +150,9 @@ def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge
         _write_out(sweep, out)
         if plot is not None:
             figures.sgisc_level1_against_kg(sweep, plot, kg)
-        extra.update({k: sweep.attrs[k] for k in ("critical_kg_simplified", "critical_kg_alternative")}, plot=str(plot) if plot else None)
+        extra.update({k: sweep.attrs[k] for k in ("critical_kg_simplified", "critical_kg_alternative",
+                                                  "undetermined_kgs_simplified", "undetermined_kgs_alternative")},
+                     plot=str(plot) if plot else None)
     rest = [k for k in ds.data_vars if k not in SUMMARY]
     _emit_dataset(ds, as_json, [*SUMMARY, *rest], extra=extra)
 
@@ -211,6 +213,7 @@ def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel
             first = level1_against_kg(loading.offsets, kgs, loading.draft, loading.displacement, loading.density,
                                       2.0 * bilge_keel_length * bilge_keel_breadth, sharp_bilge, constants=constants)
             figures.sgisc_level1_against_kg(first, plot, loading.kg, level2=sweep)
-        extra.update(critical_kg_level2=sweep.attrs["critical_kg"], plot=str(plot) if plot else None)
+        extra.update(critical_kg_level2=sweep.attrs["critical_kg"], critical_kg_level2_note=sweep.attrs["critical_kg_note"],
+                     undetermined_kgs_level2=sweep.attrs["undetermined_kgs"], plot=str(plot) if plot else None)
     rest = [k for k in ds.data_vars if k not in SUMMARY_LEVEL2]
     _emit_dataset(ds, as_json, [*SUMMARY_LEVEL2, *rest], extra=extra)
