@@ -267,7 +267,8 @@ def level2_sweep():
     import xarray as xr
 
     kg = np.linspace(2.5, 3.0, 4)
-    return xr.Dataset({"c1": ("kg", [0.0, 0.0, 0.1, 0.7]), "c2": ("kg", [0.0, 0.0, 0.0, 0.1]),
+    c1, c2 = [0.0, 0.0, 0.1, 0.7], [0.0, 0.0, 0.0, 0.1]
+    return xr.Dataset({"c1": ("kg", c1), "c1_upper": ("kg", c1), "c2": ("kg", c2), "c2_upper": ("kg", c2),
                        "vulnerable": ("kg", [0.0, 0.0, 0.0, 1.0])}, coords={"kg": kg},
                       attrs={"r_pr1": 0.06, "r_pr2": 0.025, "critical_kg": 3.0})
 
@@ -764,6 +765,31 @@ def test_sgisc_figure_keeps_its_curves_inside_and_names_the_critical_kgs():
         critical = sweep.attrs[f"critical_kg_{route}"]
         if math.isfinite(critical):
             assert f"{route} route: vulnerable above KG = {critical:.3f} m" in labels
+    plt.close(fig)
+
+
+def test_sgisc_figure_shows_undetermined_kgs_and_their_bounds():
+    """A KG whose C1 is known only within 0.1 to 0.4 (undetermined cases) is drawn as a band and marked
+    undetermined; a sweep without undetermined cases has no band."""
+    from matplotlib.collections import PolyCollection
+
+    plain = level2_sweep()
+    fig = figures.sgisc_level1_against_kg_figure(level1_sweep(), 2.7178, plain)
+    assert not any(isinstance(c, PolyCollection) for c in fig.axes[1].collections)
+    plt.close(fig)
+    open_ = plain.copy(deep=True)
+    open_["c1_upper"].values[2] = 0.4
+    open_["vulnerable"].values[2] = -1.0
+    fig = figures.sgisc_level1_against_kg_figure(level1_sweep(), 2.7178, open_)
+    ax = fig.axes[1]
+    bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    band = bands[0].get_paths()[0].vertices if len(bands) == 1 else None
+    at = band[np.isclose(band[:, 0], float(open_["kg"][2]))]  # the band's edge at the undetermined KG
+    assert at[:, 1].min() == pytest.approx(0.1) and at[:, 1].max() == pytest.approx(0.4)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(label.startswith("undetermined at Level 2") for label in labels)
+    marker = next(line for line in ax.lines if line.get_label().startswith("undetermined"))
+    assert list(marker.get_xdata()) == [float(open_["kg"][2])]
     plt.close(fig)
 
 

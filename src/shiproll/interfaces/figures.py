@@ -1466,11 +1466,21 @@ def sgisc_level1_against_kg_figure(ds, loading_kg=None, level2=None):
         k2 = level2["kg"].values
         ax2.plot(k2, level2["c1"].values, "k.-", label="C1 (GM on the 16 wave cases)")
         ax2.plot(k2, level2["c2"].values, "b.-", label="C2 (roll in the effective wave > 25 deg)")
+        # undetermined cases: C1 and C2 known only between the curve and its upper bound
+        for name, colour in (("c1", "k"), ("c2", "b")):
+            upper = level2[f"{name}_upper"].values
+            if np.any(upper > level2[name].values):
+                ax2.fill_between(k2, level2[name].values, upper, color=colour, alpha=0.15, lw=0,
+                                 label=f"{name.upper()} with its undetermined cases (could be up to)")
         ax2.axhline(level2.attrs["r_pr1"], color="k", ls="--", lw=0.8, label=f"$R_{{PR1}}$ = {level2.attrs['r_pr1']:g}")
         ax2.axhline(level2.attrs["r_pr2"], color="b", ls="--", lw=0.8, label=f"$R_{{PR2}}$ = {level2.attrs['r_pr2']:g}")
         vulnerable = level2["vulnerable"].values == 1
         if vulnerable.any():
             ax2.plot(k2[vulnerable], np.zeros(vulnerable.sum()), "rv", ms=8, label="vulnerable at Level 2 (C1 and C2 above)")
+        undetermined = level2["vulnerable"].values == -1
+        if undetermined.any():
+            ax2.plot(k2[undetermined], np.zeros(undetermined.sum()), "o", mfc="none", mec="r", ms=8,
+                     label="undetermined at Level 2 (the failed cases decide)")
         if loading_kg is not None:
             ax2.axvline(loading_kg, color="0.4", lw=1.2)
         ax2.set_xlabel("KG, height of G above the baseline [m]")
@@ -1481,7 +1491,8 @@ def sgisc_level1_against_kg_figure(ds, loading_kg=None, level2=None):
     _caption(fig, "Constants as quoted by secondary sources (shiproll/data/sgisc_parametric_roll.toml), not checked "
                   "against the text of MSC.1/Circ.1627; C2 over the 16 wave cases taken as sea states, not the "
                   "circular's scatter table. Level 1: above the line of a route the loading is vulnerable. Level 2: "
-                  "vulnerable where both C1 > R_PR1 and C2 > R_PR2.", 120)
+                  "vulnerable where both C1 > R_PR1 and C2 > R_PR2; a shaded band is a C1 or C2 with undetermined "
+                  "cases (a failed balance or roll run), known only within it.", 120)
     return fig
 
 
