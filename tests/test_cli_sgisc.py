@@ -61,6 +61,10 @@ def test_flags_for_an_analytic_hull_and_the_bilge_keels(capsys):
     (["--preset", "trawler", "--level", "2", "--service-speed-kn", "8", "--bilge-keel-length", "-1"],
      ("--bilge-keel-length", "-1")),
     (["--preset", "trawler", "--service-speed-kn", "8"], ("--service-speed-kn", "--level 2")),
+    # Level 1's inputs at Level 2, where they would be ignored
+    *[(["--preset", "trawler", "--level", "2", "--service-speed-kn", "8", flag, value], (flag, "a Level 1 input", value))
+      for flag, value in (("--bilge-keel-area", "2.5"), ("--midship-coefficient", "0.9"), ("--full-load-draft", "2.2"),
+                          ("--route", "alternative"), ("--density", "1000"))],
     (["--preset", "trawler-hull", "--level", "3"], ("--level", "3")),
     (["--preset", "box", "--draft", "3.5", "--kg", "2"], ("draft", "depth 3", "3.5")),
     (["--preset", "box", "--draft", "1.5"], ("--kg",)),

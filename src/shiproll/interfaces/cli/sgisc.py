@@ -118,6 +118,15 @@ def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge
     for flag, value in (("--bilge-keel-length", bilge_keel_length), ("--bilge-keel-breadth", bilge_keel_breadth)):
         if not (math.isfinite(value) and value >= 0):
             raise ShiprollInputError(f"{flag}: expected a length >= 0 m, received {value!r}")
+    if level == 2:  # Level 1's own inputs would be ignored at Level 2 without a word
+        level1_only = {"--bilge-keel-area": bilge_keel_area, "--midship-coefficient": midship_coefficient,
+                       "--full-load-draft": full_load_draft, "--route": None if route == "auto" else route,
+                       "--density": None if density == SEA_WATER_DENSITY else density}
+        for flag, value in level1_only.items():
+            if value is not None:
+                raise ShiprollInputError(f"{flag}: a Level 1 input; Level 2 takes the bilge keels as --bilge-keel-length "
+                                         f"and --bilge-keel-breadth and the water from the study file, received {flag} "
+                                         f"{value}")
     if bilge_keel_area is None:
         bilge_keel_area = 2.0 * bilge_keel_length * bilge_keel_breadth
     constants = load_parametric_roll_constants(constants_file)
