@@ -141,6 +141,6 @@ def test_a_solver_that_wanders_off_falls_back_on_the_bracketed_search(monkeypatc
 def test_no_level_floats_more_than_the_whole_hull(geom, statics):
     full = geom.immersion(geom.depth + 10.0).volume
     with pytest.raises(FloatingPointError, match="cannot float"):
-        hs._level_for_volume(geom, 1.01 * full, 0.0, 0.0, statics["lcb"], None, statics["draft"])
-    level = hs._level_for_volume(geom, 0.5 * full, math.radians(30.0), 0.1, statics["lcb"], None, -50.0)
+        hs.level_for_volume(geom, 1.01 * full, 0.0, 0.0, statics["lcb"], None, statics["draft"])
+    level = hs.level_for_volume(geom, 0.5 * full, math.radians(30.0), 0.1, statics["lcb"], None, -50.0)
     assert geom.immersion(level, math.radians(30.0), 0.1, statics["lcb"]).volume == pytest.approx(0.5 * full, rel=1e-10)

@@ -188,5 +188,5 @@ def test_level_for_a_volume_of_a_box_from_any_start(start):
     geom = hs.HullGeometry(box_barge(20.0, 6.0, 5.0, stations=11))
     volume = geom.immersion(2.0).volume  # 240 m^3 up to rounding: the root is then 2 m exactly
     assert volume == pytest.approx(240.0, rel=1e-14)
-    level = hs._level_for_volume(geom, volume, 0.0, 0.0, 10.0, None, start)
+    level = hs.level_for_volume(geom, volume, 0.0, 0.0, 10.0, None, start)
     assert level == pytest.approx(2.0, abs=1e-11)

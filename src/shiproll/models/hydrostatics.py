@@ -156,9 +156,8 @@ def _draft_for_volume(geom, volume: float, source: str, trim: float = 0.0, x_ref
     if not 0 < volume < full:
         raise ShiprollInputError(
             f"{source}: the hull cannot float at {volume:.6g} m^3: it displaces {full:.6g} m^3 at its deck edge ({top:g} m)")
-    if trim:
-        lo, hi = bottom - geom.length, top + geom.length
-        return brentq(lambda d: geom.immersion(d, 0.0, trim, x_ref).volume - volume, lo, hi, xtol=1e-12)
+    if trim:  # the level at x_ref of a trimmed hull can lie outside bottom..top: the growing bracket finds it
+        return level_for_volume(geom, volume, 0.0, trim, x_ref, None, 0.5 * (bottom + top))
     return brentq(lambda d: geom.immersion(d).volume - volume, bottom, top, xtol=1e-12)
 
 
@@ -241,7 +240,7 @@ TRIM_SCAN_STEP = math.radians(1.0)  # the bracketed search's step in trim from i
 
 
 
-def _level_for_volume(geom, volume, heel, trim, x_ref, wave, start):
+def level_for_volume(geom, volume, heel, trim, x_ref, wave, start):
     """The water level d [m] at which the hull, heeled and trimmed, floats ``volume``: a bracketed root.
 
     The immersed volume never decreases as the level rises (0 with the hull out of the water, the
@@ -300,7 +299,7 @@ def _surface_following_guess(geom, lcg, guess, wave):
 
 def balance_bracketed(geom, volume, heel, lcg, kg, wave=None, start_trim: float = 0.0, start_level: float | None = None):
     """Sinkage and trim balance by nested bracketed roots: for each trim the level that floats ``volume``
-    (:func:`_level_for_volume`), and the trim at which B lies under G along the ship.
+    (:func:`level_for_volume`), and the trim at which B lies under G along the ship.
 
     The longitudinal lever of B about G rises through zero with trim at a stable balance (trim bow
     down moves B forward); the search steps out from ``start_trim`` both ways by
@@ -311,7 +310,7 @@ def balance_bracketed(geom, volume, heel, lcg, kg, wave=None, start_trim: float 
     level = [geom.depth if start_level is None else start_level]
 
     def lever(trim):
-        d = _level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
+        d = level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
         level[0] = d  # the next trim's bracket starts from the last level found (near it: the scan steps 1 deg)
         return _balance_residuals(geom, volume, heel, lcg, kg, wave, d, trim)[1]
 
@@ -343,7 +342,7 @@ def balance_bracketed(geom, volume, heel, lcg, kg, wave=None, start_trim: float 
         raise FloatingPointError(f"no trim equilibrium within {math.degrees(MAX_WAVE_TRIM):g} deg of trim at heel "
                                  f"{math.degrees(heel):.1f} deg")
     trim = brentq(lever, *bracket, xtol=1e-13)
-    d = _level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
+    d = level_for_volume(geom, volume, heel, trim, lcg, wave, level[0])
     return d, trim
 
 
@@ -358,7 +357,7 @@ def balance(geom, volume, heel, lcg, kg, free_trim, guess, wave=None):
     try holds, :func:`balance_bracketed` finds it. FloatingPointError where no balance exists.
     """
     if not free_trim:
-        return _level_for_volume(geom, volume, heel, 0.0, lcg, wave, guess[0]), 0.0
+        return level_for_volume(geom, volume, heel, 0.0, lcg, wave, guess[0]), 0.0
     g = np.array([lcg, 0.0, kg])
 
     def equations(p):

@@ -5,14 +5,13 @@ import math
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import brentq
 
 from shiproll.descriptions.constants import SEA_WATER_DENSITY
 from shiproll.descriptions.hull import HullOffsets
 from shiproll.descriptions.waves import WaveProfile
 from shiproll.errors import ShiprollInputError
-from shiproll.models.hydrostatics import (HullGeometry, balance, geometry, hydrostatics, smith_factors, transverse_direction,
-                                          water_levels)
+from shiproll.models.hydrostatics import (HullGeometry, balance, geometry, hydrostatics, level_for_volume, smith_factors,
+                                          transverse_direction, water_levels)
 from shiproll.studies.provenance import coordinate, provenance
 
 MIN_CREST_POSITIONS = 4  # the first harmonic of GM along the wave needs at least four
@@ -72,8 +71,7 @@ def gz_curve(offsets: HullOffsets, kg: float, heel_deg, draft: float | None = No
         phi = math.radians(h)
         try:
             if trim:
-                d = brentq(lambda dd: geom.immersion(dd, phi, trim, x_fix).volume - volume,
-                           -3 * geom.depth - geom.length, 3 * geom.depth + geom.length, xtol=1e-12)
+                d = level_for_volume(geom, volume, phi, trim, x_fix, None, guess[0])
                 th = trim
             else:
                 d, th = balance(geom, volume, phi, lcg, kg, free_trim, guess, wave)
@@ -136,7 +134,7 @@ def gm_on_wave(offsets: HullOffsets, kg: float, wave: WaveProfile, draft: float 
     delta = math.radians(small_heel_deg)
     try:
         return float((4.0 * ratio(delta) - ratio(2.0 * delta)) / 3.0)
-    except (ValueError, FloatingPointError):  # brentq finds no level, or the trim balance fails
+    except (ValueError, FloatingPointError):  # no level floats the volume, or the trim balance fails
         return math.nan
 
 
