@@ -56,10 +56,10 @@ def test_coarser_settings_are_less_accurate_but_consistent():
     assert fine < coarse < 1e-4
 
 
-def test_serial_kernel_is_the_parallel_one():
-    """Small batches (root finding) run on one thread; they must give the same matrices bit for bit."""
-    from shiproll.solvers._hill_kernel import hill_monodromy_batch, hill_monodromy_serial
-
+def test_points_on_threads_are_the_points_alone():
+    """A batch runs on threads in blocks; each point's matrix must be the one it has alone, bit for bit."""
     rng = np.random.default_rng(3)
     c, p, r = rng.uniform(0, 0.2, 200), rng.uniform(0.05, 3.0, 200), rng.uniform(-1.0, 1.0, 200)
-    assert np.array_equal(hill_monodromy_batch(c, p, r, 6, 0.5), hill_monodromy_serial(c, p, r, 6, 0.5))
+    batch = monodromy(c, p, r)
+    for i in (0, 63, 64, 127, 199):  # block edges
+        assert np.array_equal(batch[i], monodromy(c[i], p[i], r[i]))

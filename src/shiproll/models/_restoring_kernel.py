@@ -80,12 +80,13 @@ def exact_restoring(py, pz, starts, counts, x, draft, centre_of_gravity, weight,
     out[2] = -(lever_x * cos_t + math.sin(theta) * (lever_y * s + lever_z * c))
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True)
 def exact_restoring_batch(py, pz, starts, counts, x, draft, centre_of_gravity, weight, density, wave_number, decay,
                           states, out):
-    """:func:`exact_restoring` at many states of one wave (``decay`` its Smith factors), in parallel:
-    ``states`` (n, 5) rows (z, phi, theta, A, chi), ``out`` (n, 3) rows (Z, K, M)."""
-    for n in prange(states.shape[0]):
+    """:func:`exact_restoring` at many states of one wave (``decay`` its Smith factors): ``states`` (n, 5)
+    rows (z, phi, theta, A, chi), ``out`` (n, 3) rows (Z, K, M). Threads run it on blocks of rows
+    (``shiproll.threads``)."""
+    for n in range(states.shape[0]):
         exact_restoring(py, pz, starts, counts, x, draft, centre_of_gravity, weight, density, wave_number,
                         states[n, 3], decay, states[n, 0], states[n, 1], states[n, 2], states[n, 4], out[n])
 
@@ -343,16 +344,16 @@ def upright_restoring(upright, level_low, inverse_level_step, level_step, heel_s
             rho_g * slope_y - lever_z)
 
 
-@njit(cache=True, parallel=True, error_model="numpy", fastmath=FAST)
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FAST)
 def tabulated_restoring_batch(table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft,
                               centre_of_gravity, weight, density, wave_cos, wave_sin, states, out):
-    """:func:`tabulated_restoring` at many states, in parallel: ``states`` (n, 5) rows (z, phi, theta,
-    A, chi), each on the wave of its rows of ``wave_cos``, ``wave_sin`` (n, stations); ``out`` (n, 3)
-    rows (Z, K, M)."""
+    """:func:`tabulated_restoring` at many states: ``states`` (n, 5) rows (z, phi, theta, A, chi), each on
+    the wave of its rows of ``wave_cos``, ``wave_sin`` (n, stations); ``out`` (n, 3) rows (Z, K, M).
+    Threads run it on blocks of rows (``shiproll.threads``)."""
     n_sec = x.shape[0]
-    for n in prange(states.shape[0]):
-        offsets = np.empty(n_sec, dtype=np.uint64)
-        fractions = np.empty(n_sec)
+    offsets = np.empty(n_sec, dtype=np.uint64)  # the lookups' scratch, reused row by row
+    fractions = np.empty(n_sec)
+    for n in range(states.shape[0]):
         z, phi, theta, amplitude, chi = states[n, 0], states[n, 1], states[n, 2], states[n, 3], states[n, 4]
         out[n, 0], out[n, 1], out[n, 2] = tabulated_restoring(
             table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre_of_gravity, weight,

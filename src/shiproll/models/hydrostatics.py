@@ -88,6 +88,10 @@ class HullGeometry:
         self.depth = offsets.depth
         self.bottom = float(min(z[0] for z, _ in offsets.sections))
         self.length = offsets.length
+        # the trapezoid rule over the stations as weights, so that a volume and its three moments are one
+        # product (immersion() is the inner loop of every balance)
+        spacing = np.diff(self.x)
+        self._trapezoid = 0.5 * (np.concatenate([spacing, [0.0]]) + np.concatenate([[0.0], spacing]))
 
     def section_properties(self, levels, heel):
         """Immersed area, centroid y and z of every section below its level (in the heeled section plane)."""
@@ -108,14 +112,12 @@ class HullGeometry:
         In the section plane at station x the surface is y sin(phi) + z cos(phi) = d(x) / cos(theta)
         + (x - x_ref) tan(theta) (trim theta bow down positive, small-angle consistent).
         """
-        levels = np.broadcast_to(np.asarray(level, dtype=float), self.x.shape)
-        area, cy, cz = self.section_properties(levels / np.cos(trim) + (self.x - x_ref) * np.tan(trim), heel)
-        volume = float(np.trapezoid(area, self.x))
+        level = np.asarray(level, dtype=float)
+        area, cy, cz = self.section_properties(level / np.cos(trim) + (self.x - x_ref) * np.tan(trim), heel)
+        volume, *moments = np.array([area, area * self.x, area * cy, area * cz]) @ self._trapezoid
         if volume <= 0:
             return Immersion(0.0, np.zeros(3))
-        centre = np.array([np.trapezoid(area * self.x, self.x), np.trapezoid(area * cy, self.x),
-                           np.trapezoid(area * cz, self.x)]) / volume
-        return Immersion(volume, centre)
+        return Immersion(float(volume), np.array(moments) / volume)
 
     def waterplane(self, draft: float, trim: float = 0.0, x_ref: float = 0.0):
         """Waterplane at ``draft`` (at x_ref; with ``trim`` [rad] bow down the local level is

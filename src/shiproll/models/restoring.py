@@ -35,8 +35,12 @@ from shiproll.descriptions.constants import GRAVITY, SEA_WATER_DENSITY
 from shiproll.descriptions.hull import HullOffsets
 from shiproll.descriptions.restoring import DEFAULT_FIT_RANGES, RestoringPolynomial, canonical_terms, symmetry_mask
 from shiproll.errors import ShiprollInputError
+from shiproll.threads import in_blocks
 from shiproll.models.hydrostatics import (HullGeometry, clip_below, hydrostatics, longitudinal_direction,
                                          section_polygon, transverse_direction)
+
+#: states per block of the compiled restoring over many states, a block per thread at a time
+ROW_BLOCK = 256
 
 
 @dataclass(frozen=True)
@@ -299,14 +303,15 @@ class HydrostaticRestoring:
                 np.ascontiguousarray(h.centre_of_gravity, dtype=float), float(h.weight), float(h.density))
 
     def forces_batch(self, states, wave_length=None) -> np.ndarray:
-        """Rows (z, phi, theta, A, chi) -> (n, 3) of (Z, K, M) by the compiled kernel, parallel over rows."""
+        """Rows (z, phi, theta, A, chi) -> (n, 3) of (Z, K, M) by the compiled kernel, blocks of rows on threads."""
         from shiproll.models._restoring_kernel import exact_restoring_batch
 
         states = batch_states(states, wave_length)
         k = 2 * math.pi / wave_length if wave_length else 0.0
         decay = self.decay_factors(wave_length) if wave_length else np.ones(self.geometry.x.size)
         out = np.empty((states.shape[0], 3))
-        exact_restoring_batch(*self.kernel_arguments(), k, np.ascontiguousarray(decay), states, out)
+        hull, decay = self.kernel_arguments(), np.ascontiguousarray(decay)
+        in_blocks(lambda a, b: exact_restoring_batch(*hull, k, decay, states[a:b], out[a:b]), len(states), ROW_BLOCK)
         return add_horizontal_pitch_moment(out, states, self.horizontal_pitch_moment(wave_length))
 
 
@@ -623,8 +628,11 @@ class TabulatedRestoring:
 
         states = batch_states(states, wave_length)
         out = np.empty((states.shape[0], 3))
-        rows = [np.broadcast_to(factor, (states.shape[0], factor.size)) for factor in self.wave_factors(wave_length)]
-        tabulated_restoring_batch(*self.kernel_arguments(), *rows, states, out)
+        cos_rows, sin_rows = (np.broadcast_to(factor, (states.shape[0], factor.size))
+                              for factor in self.wave_factors(wave_length))
+        table = self.kernel_arguments()
+        in_blocks(lambda a, b: tabulated_restoring_batch(*table, cos_rows[a:b], sin_rows[a:b], states[a:b], out[a:b]),
+                  len(states), ROW_BLOCK)
         return add_horizontal_pitch_moment(out, states, self.restoring.horizontal_pitch_moment(wave_length))
 
     def forces_on_waves(self, states, wave_rows) -> np.ndarray:
@@ -640,8 +648,9 @@ class TabulatedRestoring:
             raise ShiprollInputError(f"wave_rows: expected shape {(states.shape[0], 2 * stations + 2)}, received "
                                      f"{rows.shape}")
         out = np.empty((states.shape[0], 3))
-        tabulated_restoring_batch(*self.kernel_arguments(), rows[:, :stations], rows[:, stations:2 * stations], states,
-                                  out)
+        table = self.kernel_arguments()
+        in_blocks(lambda a, b: tabulated_restoring_batch(*table, rows[a:b, :stations], rows[a:b, stations:2 * stations],
+                                                         states[a:b], out[a:b]), len(states), ROW_BLOCK)
         out[:, 2] += states[:, 3] * (rows[:, -2] * np.cos(states[:, 4]) + rows[:, -1] * np.sin(states[:, 4]))
         return out
 

@@ -19,7 +19,7 @@ changes no bit of any point's result.
 import math
 
 import numpy as np
-from numba import njit, prange, types
+from numba import njit, types
 
 COMPLETED = 0
 CAPSIZED = 1
@@ -42,7 +42,9 @@ _KERNEL_SIGNATURE = types.void(
     types.int64,  # steps per period
     types.int64,  # steps per recording window
     types.int64,  # store_every (0: nothing stored)
-    types.int64,  # chunk
+    types.int64,  # chunk (points per chunk)
+    types.int64,  # first chunk
+    types.int64,  # last chunk (exclusive)
     types.int64[::1],  # quiet rows (none: no point stops settled)
     types.float64,  # quiet level
     types.int64,  # settle periods
@@ -366,27 +368,15 @@ def _period_end(y, step, period, quiet_rows, quiet_level, settle_periods, period
     return stopped
 
 
-@njit(_KERNEL_SIGNATURE, cache=True, parallel=True, error_model="numpy")
-def integrate_chunks_parallel(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, chunk,
-                              quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, status, steps,
-                              event_time, maxima, minima, previous_maxima, previous_minima, mean, final, samples):
-    """RK4 over every point, chunks of ``chunk`` points in parallel; writes into the out arrays."""
+@njit(_KERNEL_SIGNATURE, cache=True, nogil=True, error_model="numpy")
+def integrate_chunks(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, chunk, first, last,
+                     quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, status, steps, event_time, maxima,
+                     minima, previous_maxima, previous_minima, mean, final, samples):
+    """RK4 over the points of chunks ``first .. last - 1`` (of ``chunk`` points each); writes their
+    outcomes into the out arrays. It releases the GIL, so that threads run disjoint chunk ranges in
+    parallel (``solvers.batch``): one serial kernel to compile, not a parallel one beside it."""
     n = y0.shape[1]
-    n_chunks = (n + chunk - 1) // chunk
-    for c in prange(n_chunks):
-        _run_chunk(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, quiet_rows,
-                   quiet_level, settle_periods, periodic_rows, tolerance, c * chunk, min(n, (c + 1) * chunk),
-                   status, steps, event_time, maxima, minima, previous_maxima, previous_minima, mean, final, samples)
-
-
-@njit(_KERNEL_SIGNATURE, cache=True, error_model="numpy")
-def integrate_chunks_serial(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, chunk,
-                            quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, status, steps,
-                            event_time, maxima, minima, previous_maxima, previous_minima, mean, final, samples):
-    """:func:`integrate_chunks_parallel` on one thread: small batches, or timings per core."""
-    n = y0.shape[1]
-    n_chunks = (n + chunk - 1) // chunk
-    for c in range(n_chunks):
+    for c in range(first, last):
         _run_chunk(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, quiet_rows,
                    quiet_level, settle_periods, periodic_rows, tolerance, c * chunk, min(n, (c + 1) * chunk),
                    status, steps, event_time, maxima, minima, previous_maxima, previous_minima, mean, final, samples)

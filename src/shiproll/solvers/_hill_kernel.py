@@ -16,7 +16,7 @@ points of a grid run the same short loop. Plain arrays only: no xarray, no Pytho
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 TWO_PI = 2.0 * math.pi
 
@@ -93,9 +93,9 @@ def _monodromy_one(c, p, r, levels, phase_per_segment, out):
     out[1, 1] = y[3]
 
 
-@njit(cache=True, parallel=True)
-def hill_monodromy_batch(c, p, r, levels, phase_per_segment):
-    """Monodromy matrices over one period 2 pi for each (c[i], p[i], r[i]).
+@njit(cache=True, nogil=True)
+def hill_monodromy(c, p, r, levels, phase_per_segment, out):
+    """Monodromy matrices over one period 2 pi for each (c[i], p[i], r[i]), into ``out``.
 
     Parameters
     ----------
@@ -105,24 +105,9 @@ def hill_monodromy_batch(c, p, r, levels, phase_per_segment):
         Extrapolation levels (substep sequence 2, 4, ..., 2*levels); order about 2*levels.
     phase_per_segment : float
         Oscillation phase [rad] allowed per extrapolation segment (smaller is more accurate).
-
-    Returns
-    -------
-    (n, 2, 2) array: column j is the state (y, y') after one period from the j-th unit state.
+    out : (n, 2, 2) array
+        Column j of out[i] becomes the state (y, y') after one period from the j-th unit state.
+        Threads run the kernel on blocks of points (``shiproll.threads``).
     """
-    n = c.shape[0]
-    out = np.empty((n, 2, 2))
-    for i in prange(n):
+    for i in range(c.shape[0]):
         _monodromy_one(c[i], p[i], r[i], levels, phase_per_segment, out[i])
-    return out
-
-
-@njit(cache=True)
-def hill_monodromy_serial(c, p, r, levels, phase_per_segment):
-    """:func:`hill_monodromy_batch` on one thread: for a handful of points (root finding), where
-    starting the thread pool costs more than the work."""
-    n = c.shape[0]
-    out = np.empty((n, 2, 2))
-    for i in range(n):
-        _monodromy_one(c[i], p[i], r[i], levels, phase_per_segment, out[i])
-    return out

@@ -45,10 +45,10 @@ from shiproll.solvers._batch_kernel import (
     COMPLETED,
     FAILED,
     SETTLED,
-    integrate_chunks_parallel,
-    integrate_chunks_serial,
+    integrate_chunks,
 )
 from shiproll.solvers.settings import FIXED_STEP, MAX_PERIODS, MAX_SAMPLES, REFERENCE, IntegrationSettings
+from shiproll.threads import in_blocks, thread_count
 
 __all__ = ["CAPSIZED", "COMPLETED", "FAILED", "SETTLED", "STATUS_NAMES", "BatchResult", "EarlyStop", "integrate_batch",
            "integrate_reference"]
@@ -284,7 +284,8 @@ def integrate_batch(
         at most ``solvers.settings.MAX_SAMPLES`` state vectors in all; 0: store nothing, and
         memory does not grow with the simulated time.
     parallel : bool
-        Chunks on all numba threads (False: one thread).
+        Chunks on as many threads as numba's (``NUMBA_NUM_THREADS``; ``shiproll.threads``);
+        False: on this thread.
     early_stop : EarlyStop or None
         Stop a point once it has settled (``SETTLED``); None: every point runs to the end unless
         it capsizes or fails.
@@ -322,11 +323,14 @@ def integrate_batch(
     event_time = np.empty(n_points)
     records = [np.empty((n_state, n_points)) for _ in range(6)]
     samples = np.empty((batch.n_samples, n_state, n_points) if batch.store_every else (0, n_state, n_points))
-    several_chunks = n_points > chunk
-    kernel = integrate_chunks_parallel if parallel and several_chunks else integrate_chunks_serial
-    kernel(rhs, batch.y0, batch.p, batch.dt, batch.capsize_angle, batch.angle_index, batch.total_steps,
-           batch.steps_per_period, batch.window_steps, batch.store_every, int(chunk), *stop, status, steps, event_time,
-           *records, samples)
+    n_chunks = -(-n_points // chunk)
+
+    def run(first, last):
+        integrate_chunks(rhs, batch.y0, batch.p, batch.dt, batch.capsize_angle, batch.angle_index, batch.total_steps,
+                         batch.steps_per_period, batch.window_steps, batch.store_every, int(chunk), first, last, *stop,
+                         status, steps, event_time, *records, samples)
+
+    in_blocks(run, n_chunks, 1, thread_count(parallel))  # the chunks on threads, each taking the next free one
     maxima, minima, previous_maxima, previous_minima, mean, final = records
     stored = batch.store_every > 0
     return BatchResult(

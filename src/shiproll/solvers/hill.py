@@ -9,9 +9,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from shiproll.errors import ShiprollInputError
-from shiproll.solvers._hill_kernel import hill_monodromy_batch, hill_monodromy_serial
+from shiproll.solvers._hill_kernel import hill_monodromy
+from shiproll.threads import in_blocks
 
-PARALLEL_FROM = 64  # points: below this the serial kernel is faster than starting the thread pool
+BLOCK = 64  # points per block on a thread: a handful of points (root finding) stay on this thread
 
 
 @dataclass(frozen=True)
@@ -53,8 +54,11 @@ def monodromy(c, p, r, settings: HillSettings = DEFAULT_SETTINGS) -> np.ndarray:
             "a damping ratio, GM variation or frequency ratio far beyond any ship's")
     out = np.full((flat[0].size, 2, 2), np.nan)
     if valid.any():
-        kernel = hill_monodromy_batch if valid.sum() >= PARALLEL_FROM else hill_monodromy_serial
-        out[valid] = kernel(flat[0][valid], flat[1][valid], flat[2][valid], settings.levels, settings.phase_per_segment)
+        c, p, r = (np.ascontiguousarray(x[valid]) for x in flat)
+        found = np.empty((c.size, 2, 2))
+        in_blocks(lambda a, b: hill_monodromy(c[a:b], p[a:b], r[a:b], settings.levels, settings.phase_per_segment,
+                                              found[a:b]), c.size, BLOCK)
+        out[valid] = found
     return out.reshape(shape + (2, 2))
 
 

@@ -6,25 +6,34 @@ against.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from scipy.integrate import solve_ivp
 
 from shiproll.models.wave_gz_roll import gz_on_wave, roll_rhs
+from shiproll.threads import in_blocks
 
 
-@njit(cache=True, parallel=True)
 def largest_roll_batch(tables, heel_step, table_of, xi_rate, inertia, b1, b2, b3, weight, phi0, dt, steps):
     """Largest |phi| [rad] over each case's record and whether it capsized (left the GZ table).
 
     tables : (n_tables, rows, n_heel) crest harmonics on the heel grid of step ``heel_step`` [rad];
     table_of : (n,) which table each case uses; xi_rate : (n,) d xi / dt [rad/s]; inertia, b1, b2,
     b3, weight : the roll equation's coefficients (scalars); phi0 : initial heel [rad] (zero rate);
-    dt : (n,) step [s]; steps : (n,) number of steps.
+    dt : (n,) step [s]; steps : (n,) number of steps. The cases run on threads (``shiproll.threads``).
     """
-    n = table_of.size
+    n = np.asarray(table_of).size
     largest = np.zeros(n)
     capsized = np.zeros(n, dtype=np.bool_)
-    for c in prange(n):
+    in_blocks(lambda a, b: _largest_roll_cases(tables, heel_step, table_of[a:b], xi_rate[a:b], inertia, b1, b2, b3,
+                                               weight, phi0, dt[a:b], steps[a:b], largest[a:b], capsized[a:b]), n, 1)
+    return largest, capsized
+
+
+@njit(cache=True, nogil=True)
+def _largest_roll_cases(tables, heel_step, table_of, xi_rate, inertia, b1, b2, b3, weight, phi0, dt, steps, largest,
+                        capsized):
+    """:func:`largest_roll_batch`'s cases, into ``largest`` and ``capsized``."""
+    for c in range(table_of.size):
         table = tables[table_of[c]]
         h = dt[c]
         w = xi_rate[c]
@@ -46,7 +55,6 @@ def largest_roll_batch(tables, heel_step, table_of, xi_rate, inertia, b1, b2, b3
             if abs(phi) > peak:
                 peak = abs(phi)
         largest[c] = math.inf if capsized[c] else peak
-    return largest, capsized
 
 
 def largest_roll_reference(table, heel_step, xi_rate, inertia, b1, b2, b3, weight, phi0, duration,
