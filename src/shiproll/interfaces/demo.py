@@ -62,7 +62,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     h = parametric.delta_gm / on_wave.gm
 
     # Conceição & Neves Fig. 3, with the trawler's damping
-    resolution = 120 if quick else 400
+    resolution = 120 if quick else 300
     with stage("Fig. 3 chart") as cb:
         chart = stability_chart(ChartAxes.default("canonical", resolution), zeta, progress=cb)
     keep(figures.mathieu_chart(chart, out / "fig3_mathieu_chart.png"), f"Conceição & Neves Fig. 3, damping ratio {zeta:.3f}")
@@ -70,7 +70,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     ship_chart = stability_chart(ChartAxes.default("ship", resolution // 2), zeta)
     keep(figures.mathieu_chart(ship_chart, out / "chart_ship_axes.png"), "the same chart in ship terms (w_e/w4, dGM/GM)")
 
-    ratios = np.linspace(0.4, 3.0, 60 if quick else 200)
+    ratios = np.linspace(0.4, 3.0, 60 if quick else 140)
     with stage("threshold curve"):
         curve = threshold_curve(ratios, zeta, locate_jumps=True)
     keep(figures.threshold_curve(curve, out / "threshold_curve.png"), "critical dGM/GM against w_e/w4")
@@ -104,7 +104,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
                                                                            speed=0.0, amplitude=1.0)))
 
     w4_calm = ship.natural_frequency
-    freqs = np.linspace(0.55 * w4_calm, 1.25 * w4_calm, 10 if quick else 24)
+    freqs = np.linspace(0.55 * w4_calm, 1.25 * w4_calm, 10 if quick else 16)
     with stage("beam-sea response") as cb:
         response = response_curve(beam_model, freqs, transient_periods=25 if quick else 40, progress=cb,
                                   wave=replace(wave, frequency=freqs[0], heading=math.pi / 2, speed=0.0, amplitude=1.0))
