@@ -101,3 +101,20 @@ def test_three_coexisting_responses_stable_saddle_stable(trawler):
     for o in orbits:
         det = np.prod(o.floquet.multipliers).real
         assert det == pytest.approx(math.exp(-trawler.roll_damping * o.period / trawler.total_inertia), rel=1e-7)
+
+
+def test_shooting_without_a_root_stops_when_it_stalls(monkeypatch):
+    """y' = 1 + (y - 1)^2 has no periodic solution: y(T) - y0 > 0 for every y0, least near y0 = 1.
+    Shooting must say so once its line search cannot lower the residual, not spend its 40 iterations
+    (each up to 11 integrations) stepping where the residual does not fall."""
+    import shiproll.solvers.floquet as floquet
+
+    calls = []
+    integrate = floquet.monodromy_matrix
+    monkeypatch.setattr(floquet, "monodromy_matrix", lambda *a, **k: calls.append(1) or integrate(*a, **k))
+    orbit = find_periodic_orbit(lambda t, y: np.array([1.0 + (y[0] - 1.0) ** 2]), 0.5, [1.3],
+                                jac=lambda t, y: np.array([[2.0 * (y[0] - 1.0)]]))
+    assert not orbit.converged
+    assert "stalled" in orbit.message
+    assert orbit.residual >= 0.5 - 1e-9  # y(T) - y0 >= T: no step can take it below
+    assert len(calls) < 40

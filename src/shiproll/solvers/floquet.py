@@ -178,25 +178,27 @@ def find_periodic_orbit(
         except np.linalg.LinAlgError:
             message = "shooting Jacobian M - I is singular (a multiplier equals 1: fold or symmetry)"
             break
-        scale = 1.0
-        while True:
+        # backtracking: the first of the steps 1, 1/2, ..., 1/1024 that lowers the residual
+        scale, integrable, accepted = 1.0, False, None
+        while scale >= 1e-3:
             trial = y + scale * step
             try:
                 m_trial, end_trial = monodromy_matrix(rhs, period, trial, t0, jac, settings)
             except FloatingPointError:
                 m_trial = None
             if m_trial is not None:
+                integrable = True
                 r_vec = end_trial - trial
                 r = float(np.max(np.abs(r_vec)) / max(1.0, np.max(np.abs(trial))))
-                if r < residual or scale < 1e-3:
+                if r < residual:
+                    accepted = (trial, m_trial, r_vec, r)
                     break
             scale *= 0.5
-            if scale < 1e-3:
-                break
-        if m_trial is None:
-            message = "shooting left the region where the model can be integrated"
+        if accepted is None:  # stop here: going on from a step that does not help would only repeat this search
+            message = (f"shooting stalled: no step along the Newton direction lowers the residual ({residual:.3g})"
+                       if integrable else "shooting left the region where the model can be integrated")
             break
-        y, monodromy, residual_vec, residual = trial, m_trial, r_vec, r
+        y, monodromy, residual_vec, residual = accepted
     return PeriodicOrbit(
         initial_state=y,
         t0=float(t0),
