@@ -104,7 +104,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
                                                                            speed=0.0, amplitude=1.0)))
 
     w4_calm = ship.natural_frequency
-    freqs = np.linspace(0.55 * w4_calm, 1.25 * w4_calm, 10 if quick else 16)
+    freqs = np.linspace(0.55 * w4_calm, 1.25 * w4_calm, 10 if quick else 24)
     with stage("beam-sea response") as cb:
         response = response_curve(beam_model, freqs, transient_periods=25 if quick else 40, progress=cb,
                                   wave=replace(wave, frequency=freqs[0], heading=math.pi / 2, speed=0.0, amplitude=1.0))
