@@ -804,7 +804,7 @@ def test_floquet_settings_give_the_multipliers_of_a_long_fine_settling(trawler, 
 def test_floquet_multipliers_of_the_exact_restorings_upright_variational_form_are_the_generic_forms(
         trawler, with_tank, monkeypatch):
     """The exact restoring's variational form (the restoring once, at the state, with its roll stiffness from the
-    upright table: kernel.upright_variational_of) gives the multipliers of the generic one (the whole right-hand
+    upright table: kernel.tabulated_upright_variational) gives the multipliers of the generic one (the whole right-hand
     side per perturbation column, one-sided differences over 1e-7: kernel.variational_of) to 1e-8, on a map with
     unstable cells (they differ by 6e-9 without the tank and 2.5e-9 with it: the generic form's own O(step) terms)."""
     from shiproll.models import coupled as kernel

@@ -31,6 +31,7 @@ import math
 import numpy as np
 from numba import njit
 
+from shiproll.models._restoring_kernel import tabulated_restoring, upright_restoring
 from shiproll.models.coupled_tank import N_PARAMETERS as N_TANK_PARAMETERS
 from shiproll.models.coupled_tank import friction_rate, tank_terms
 
@@ -294,69 +295,97 @@ def assembled_system(t, y, p):
 TABULATED_CHUNK = 16
 
 
+@njit(cache=True, error_model="numpy", fastmath=FAST)  # the flags of the inlined lookups are their caller's
+def tabulated_restoring_into(y, p, w, stiffness, table, level_low, inverse_level_step, level_step, heel_step, x,
+                             weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                             upright_step):
+    """The exact restoring Z, K, M of every point from the hull's section table, with the horizontal wave
+    pressure's pitch moment, into the scratch rows S_RESTORING (the libm rows filled); with ``stiffness``
+    (m,) (an array; None: not wanted) its roll stiffness dK/dphi there too, of the upright table where the
+    point is upright (its exact derivative at 0+), else by the one-sided difference over
+    VARIATIONAL_STEP. An upright point reads the upright table (a third of the entries). The table and
+    the hull are ``TabulatedRestoring.kernel_arguments()`` and the upright table's first four
+    ``upright_arguments()``."""
+    stations = x.shape[0]
+    horizontal = P_WAVE_FACTORS + 2 * stations
+    offsets = np.empty(stations, dtype=np.uint64)  # the lookups' scratch, reused point by point
+    fractions = np.empty(stations)
+    for i in range(y.shape[1]):
+        wave_cos = p[P_WAVE_FACTORS:P_WAVE_FACTORS + stations, i]
+        wave_sin = p[P_WAVE_FACTORS + stations:P_WAVE_FACTORS + 2 * stations, i]
+        amplitude, cos_chi, sin_chi = p[P_AMPLITUDE, i], w[S_COS_CHI, i], w[S_SIN_CHI, i]
+        if y[1, i] == 0.0:
+            w[S_RESTORING, i], w[S_RESTORING + 1, i], w[S_RESTORING + 2, i], turning = upright_restoring(
+                upright, upright_low, upright_inverse, upright_step, heel_step, x, weights, draft, centre, weight,
+                density, wave_cos, wave_sin, amplitude, y[0, i], y[2, i], cos_chi, sin_chi, w[S_COS_THETA, i],
+                w[S_SIN_THETA, i], offsets, fractions)
+            if stiffness is not None:
+                stiffness[i] = turning
+        else:
+            w[S_RESTORING, i], w[S_RESTORING + 1, i], w[S_RESTORING + 2, i] = tabulated_restoring(
+                table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
+                density, wave_cos, wave_sin, amplitude, y[0, i], y[1, i], y[2, i], cos_chi, sin_chi,
+                w[S_COS_PHI, i], w[S_SIN_PHI, i], w[S_COS_THETA, i], w[S_SIN_THETA, i], offsets, fractions)
+            if stiffness is not None:
+                rolled = y[1, i] + VARIATIONAL_STEP
+                stiffness[i] = (tabulated_restoring(
+                    table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
+                    density, wave_cos, wave_sin, amplitude, y[0, i], rolled, y[2, i], cos_chi, sin_chi,
+                    math.cos(rolled), math.sin(rolled), w[S_COS_THETA, i], w[S_SIN_THETA, i], offsets,
+                    fractions)[1] - w[S_RESTORING + 1, i]) / VARIATIONAL_STEP
+        w[S_RESTORING + 2, i] += amplitude * (p[horizontal, i] * cos_chi + p[horizontal + 1, i] * sin_chi)
+
+
+@njit(cache=True, error_model="numpy")
+def tabulated_coupled_rhs(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
+                          draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step):
+    """:func:`coupled_rhs` with the exact restoring of :func:`tabulated_restoring_into` in place of the
+    polynomial, the table and the hull as arguments."""
+    w = np.empty((N_SCRATCH, y.shape[1]))
+    _trigonometry(t, y, p, w)
+    tabulated_restoring_into(y, p, w, None, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
+                             draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step)
+    accelerations(y, dydt, p, w)
+
+
 def tabulated_restoring_rhs(tabulated):
     """A right-hand side like :func:`coupled_rhs` with the hull's exact restoring from its section table
     (``tabulated`` a ``shiproll.models.restoring.TabulatedRestoring``; docs/theory.md section 10.3) in
-    place of the polynomial: the table is compiled into the function, so it is compiled anew for each
-    hull (about a second; not cached). Its parameter columns carry each point's wave along the hull in
-    rows ``P_WAVE_FACTORS`` onwards (two per station), then the two factors (a, b) of the horizontal wave
-    pressure's pitch moment A (a cos chi + b sin chi) (docs/theory.md eq. 10.3c)."""
-    from shiproll.models._restoring_kernel import tabulated_restoring, upright_restoring
+    place of the polynomial. Its parameter columns carry each point's wave along the hull in rows
+    ``P_WAVE_FACTORS`` onwards (two per station), then the two factors (a, b) of the horizontal wave
+    pressure's pitch moment A (a cos chi + b sin chi) (docs/theory.md eq. 10.3c).
 
+    The integrator takes a right-hand side rhs(t, y, dydt, p) alone, so the table reaches it in a
+    closure: a one-line function, compiled anew for each hull in a session, around
+    :func:`tabulated_coupled_rhs`, which numba caches on disk with the rest (the closure's body alone
+    is compiled: a fraction of a second, where compiling the restoring into it took seconds). Its
+    attributes: ``upright_variational`` (the same for :func:`tabulated_upright_variational`, taken by
+    :func:`variational_form`), ``restoring_and_stiffness(y, p, w, stiffness)`` (the restoring alone) and
+    ``chunk`` (``TABULATED_CHUNK``)."""
     (table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
      density) = tabulated.kernel_arguments()
     upright, upright_low, upright_inverse, upright_step = tabulated.upright_arguments()[:4]
-    stations = x.shape[0]
-    horizontal = P_WAVE_FACTORS + 2 * stations
-
-    @njit(error_model="numpy", fastmath=FAST)  # the flags of the inlined lookups are their caller's
-    def restoring_and_stiffness(y, p, w, stiffness):
-        """The exact restoring Z, K, M of every point, with the horizontal wave pressure's pitch moment, into the
-        scratch rows S_RESTORING (the libm rows filled); with ``stiffness`` (m,) (an array; None: not wanted)
-        its roll stiffness dK/dphi there too, of the upright table where the point is upright (its exact
-        derivative at 0+), else by the one-sided difference over VARIATIONAL_STEP. An upright point reads the
-        upright table (a third of the entries)."""
-        offsets = np.empty(stations, dtype=np.uint64)  # the lookups' scratch, reused point by point
-        fractions = np.empty(stations)
-        for i in range(y.shape[1]):
-            wave_cos = p[P_WAVE_FACTORS:P_WAVE_FACTORS + stations, i]
-            wave_sin = p[P_WAVE_FACTORS + stations:P_WAVE_FACTORS + 2 * stations, i]
-            amplitude, cos_chi, sin_chi = p[P_AMPLITUDE, i], w[S_COS_CHI, i], w[S_SIN_CHI, i]
-            if y[1, i] == 0.0:
-                w[S_RESTORING, i], w[S_RESTORING + 1, i], w[S_RESTORING + 2, i], turning = upright_restoring(
-                    upright, upright_low, upright_inverse, upright_step, heel_step, x, weights, draft, centre, weight,
-                    density, wave_cos, wave_sin, amplitude, y[0, i], y[2, i], cos_chi, sin_chi, w[S_COS_THETA, i],
-                    w[S_SIN_THETA, i], offsets, fractions)
-                if stiffness is not None:
-                    stiffness[i] = turning
-            else:
-                w[S_RESTORING, i], w[S_RESTORING + 1, i], w[S_RESTORING + 2, i] = tabulated_restoring(
-                    table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
-                    density, wave_cos, wave_sin, amplitude, y[0, i], y[1, i], y[2, i], cos_chi, sin_chi,
-                    w[S_COS_PHI, i], w[S_SIN_PHI, i], w[S_COS_THETA, i], w[S_SIN_THETA, i], offsets, fractions)
-                if stiffness is not None:
-                    rolled = y[1, i] + VARIATIONAL_STEP
-                    stiffness[i] = (tabulated_restoring(
-                        table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
-                        density, wave_cos, wave_sin, amplitude, y[0, i], rolled, y[2, i], cos_chi, sin_chi,
-                        math.cos(rolled), math.sin(rolled), w[S_COS_THETA, i], w[S_SIN_THETA, i], offsets,
-                        fractions)[1] - w[S_RESTORING + 1, i]) / VARIATIONAL_STEP
-            w[S_RESTORING + 2, i] += amplitude * (p[horizontal, i] * cos_chi + p[horizontal + 1, i] * sin_chi)
-
-    @njit(error_model="numpy")
-    def restoring(y, p, w):
-        """The exact restoring Z, K, M of every point into the scratch rows S_RESTORING."""
-        restoring_and_stiffness(y, p, w, None)
 
     @njit(error_model="numpy")
     def rhs(t, y, dydt, p):
-        w = np.empty((N_SCRATCH, y.shape[1]))
-        _trigonometry(t, y, p, w)
-        restoring(y, p, w)
-        accelerations(y, dydt, p, w)
+        tabulated_coupled_rhs(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
+                              draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step)
 
-    rhs.restoring_and_stiffness = restoring_and_stiffness  # for variational_form: the restoring apart from the rest
-    rhs.chunk = TABULATED_CHUNK
+    @njit(error_model="numpy")
+    def upright_variational(t, y, dydt, p):
+        tabulated_upright_variational(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x,
+                                      weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                                      upright_step)
+
+    @njit(error_model="numpy")
+    def restoring_and_stiffness(y, p, w, stiffness):
+        tabulated_restoring_into(y, p, w, stiffness, table, level_low, inverse_level_step, level_step, heel_step, x,
+                                 weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                                 upright_step)
+
+    upright_variational.chunk = rhs.chunk = TABULATED_CHUNK
+    rhs.upright_variational = upright_variational
+    rhs.restoring_and_stiffness = restoring_and_stiffness
     return rhs
 
 
@@ -415,19 +444,14 @@ N_VARIATIONAL = N_STATE + 16  # the state and four perturbation columns (phi, ta
 def variational_form(rhs):
     """The right-hand side of the state (rows 0-7) with four columns of the roll-tank variational
     equation along it (rows 8 + 4 c ... 11 + 4 c: d phi, d tau, d phi', d tau'), for the compiled
-    ``rhs`` (:func:`coupled_rhs` or one of :func:`tabulated_restoring_rhs`); compiled in each session
-    (numba caches no function that takes another as a value). A right-hand side whose restoring is
-    a function of its own that also gives the roll stiffness (``rhs.restoring_and_stiffness``, the
-    exact restoring's) gets :func:`upright_variational_of`, which evaluates that restoring once per
-    call instead of five times."""
-    restoring_and_stiffness = getattr(rhs, "restoring_and_stiffness", None)
-    if restoring_and_stiffness is not None:
-        @njit
-        def upright_variational(t, y, dydt, p):
-            upright_variational_of(restoring_and_stiffness, t, y, dydt, p)
-
-        upright_variational.chunk = rhs.chunk  # the table's chunk (TABULATED_CHUNK)
-        return upright_variational
+    ``rhs`` (:func:`coupled_rhs` or one of :func:`tabulated_restoring_rhs`). A right-hand side of the
+    exact restoring brings its own (``rhs.upright_variational``: :func:`tabulated_upright_variational`,
+    which evaluates the restoring once per call instead of five times, cached on disk); for any other
+    the generic :func:`variational_of` is compiled in each session (numba caches no function that takes
+    another as a value)."""
+    own = getattr(rhs, "upright_variational", None)
+    if own is not None:
+        return own
 
     @njit
     def variational(t, y, dydt, p):
@@ -436,11 +460,12 @@ def variational_form(rhs):
     return variational
 
 
-@njit
-def upright_variational_of(restoring_and_stiffness, t, y, dydt, p):
-    """:func:`variational_of` for a right-hand side made of :func:`_trigonometry`, a restoring (into the
-    scratch rows S_RESTORING) that also gives its roll stiffness dK/dphi (``restoring_and_stiffness``)
-    and :func:`accelerations`, with the restoring evaluated once, at the state. On the upright orbit
+@njit(cache=True, error_model="numpy")
+def tabulated_upright_variational(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x,
+                                  weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                                  upright_step):
+    """:func:`variational_of` for :func:`tabulated_coupled_rhs`, with the restoring evaluated once, at the
+    state, giving its roll stiffness dK/dphi too (:func:`tabulated_restoring_into`). On the upright orbit
     (phi = tau = 0) neither the tank angle nor the rates enter the restoring, Z and M are even in phi
     (a hull symmetric about its centre plane, G on it: their roll derivative is zero) and K is odd, so a
     column's restoring is the state's with K + (dK/dphi) d phi; the rest of the right-hand side (tank,
@@ -454,7 +479,9 @@ def upright_variational_of(restoring_and_stiffness, t, y, dydt, p):
     w = np.empty((N_SCRATCH, m))
     _trigonometry(t, base, p, w)
     roll_stiffness = np.empty(m)
-    restoring_and_stiffness(base, p, w, roll_stiffness)
+    tabulated_restoring_into(base, p, w, roll_stiffness, table, level_low, inverse_level_step, level_step, heel_step,
+                             x, weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                             upright_step)
     rate = np.empty((N_STATE, m))
     accelerations(base, rate, p, w)
     for d in range(N_STATE):
