@@ -1,27 +1,27 @@
 """``shiproll demo``: the main studies on the bundled trawler-like ship, as figures and data."""
 
 import math
-import warnings
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 from contextlib import nullcontext
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from shiproll.descriptions.constants import GRAVITY
 from shiproll.descriptions.coupled import load_model_file
 from shiproll.descriptions.design import load_design_config
 from shiproll.descriptions.files import KNOT, hull_loading_file, load_study
 from shiproll.descriptions.presets import COUPLED, preset_path, tank_preset
 from shiproll.descriptions.waves import WaveProfile
-from shiproll.errors import ShiprollWarning
 from shiproll.interfaces import figures
+from shiproll.interfaces.demo_beside import beside_parts
 from shiproll.interfaces.jsonout import to_json
 from shiproll.interfaces.output import write_netcdf
 from shiproll.interfaces.report import write_report
 from shiproll.interfaces.summary import dataset_summary
 from shiproll.models.hydrostatics import hydrostatics
-from shiproll.models.roll import NonlinearRollModel, RollExcitation, beam_sea_excitation
+from shiproll.models.roll import NonlinearRollModel, RollExcitation
 from shiproll.studies.coupled import CAPSIZED, UNSTABLE, resolve_model, simulate, stability_map
 from shiproll.studies.coupled_design import resolved_with, without_tank
 from shiproll.studies.design import design_search, design_summary
@@ -30,9 +30,7 @@ from shiproll.studies.linear_stability import linear_stability
 from shiproll.studies.mathieu import ChartAxes, mathieu_point, stability_chart, threshold_curve
 from shiproll.studies.model_tests import omae2011_tables, validate_tank
 from shiproll.studies.report import ReportStudy, report_study
-from shiproll.studies.roll import response_curve, simulate_roll
-from shiproll.studies.sgisc import level1_against_kg, parametric_roll_level1
-from shiproll.studies.sgisc_level2 import level2_against_kg, level2_tables, level2_verdict
+from shiproll.studies.roll import simulate_roll
 from shiproll.studies.ship import resolve_study
 from shiproll.studies.tank import roll_rao, tank_response, tuning_study
 
@@ -42,10 +40,18 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
 
     Every number of the default ship comes from its hull or is a stated assumption
     (``data/trawler.toml``); the parametric-roll histories use the GM variation the hull itself has
-    on the stated wave.
+    on the stated wave. The beam-sea response and the IMO checks (Python and scipy, one core) run
+    beside the rest in a second process (the rest, mostly compiled, has the other core).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as side:
+        beside = side.submit(beside_parts, str(out), quick)
+        return _demo_here(out, quick, progress, beside)
+
+
+def _demo_here(out: Path, quick: bool, progress, beside) -> list[tuple[Path, str]]:
+    """The demo's parts in this process; ``beside`` the future of the parts run beside (``demo_beside``)."""
     written = []
 
     def keep(path, what):
@@ -98,18 +104,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
         f"the close-ups show GM(t) behind the roll"),
         "Conceição & Neves Fig. 5a (growing) and 5b (decaying), on the hull's own GM variation")
 
-    # steady roll in beam seas, with Floquet stability of each response
-    def beam_model(frequency):
-        return NonlinearRollModel(ship, beam_sea_excitation(ship, replace(wave, frequency=frequency, heading=math.pi / 2,
-                                                                           speed=0.0, amplitude=1.0)))
-
     w4_calm = ship.natural_frequency
-    freqs = np.linspace(0.55 * w4_calm, 1.25 * w4_calm, 10 if quick else 24)
-    with stage("beam-sea response") as cb:
-        response = response_curve(beam_model, freqs, transient_periods=25 if quick else 40, progress=cb,
-                                  wave=replace(wave, frequency=freqs[0], heading=math.pi / 2, speed=0.0, amplitude=1.0))
-    keep(figures.response_curve(response, out / "beam_sea_response.png"), "steady roll in beam seas (A_w = 1.0 m), swept up and down")
-    keep(write_netcdf(response, out / "beam_sea_response.nc"), "the response curve as NetCDF")
 
     # U-tank part (Ribeiro e Silva et al. 2011): the CEHIPAR tank against its measurements, and the default tank
     cehipar = tank_preset("omae2011")
@@ -155,22 +150,11 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
          "the report of the coupled model file: ship and hull data, GZ on the wave, Mathieu chart, maps with and without "
          "the tank, the tank's response, a small tank design search (one self-contained HTML file)")
 
-    # the IMO second-generation parametric-roll checks of the hull's loading, Levels 1 and 2, and over KG; the
-    # service speed is the coupled model's Fn 0.30
-    level1 = parametric_roll_level1(loading.offsets, loading.kg, displacement=loading.displacement)
-    kgs = np.linspace(2.5, 3.05, 6 if quick else 12)
-    sweep = level1_against_kg(loading.offsets, kgs, displacement=loading.displacement)
-    ship_spec = load_study(preset_path("trawler")).ship
-    froude_number = load_model_file(preset_path("trawler", COUPLED)).encounter.froude_number
-    service_speed = froude_number * math.sqrt(GRAVITY * loading.offsets.length)
-    with stage("IMO Level 2: GM and GZ on the waves") as cb:
-        tables = level2_tables(ship_spec, progress=cb)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ShiprollWarning)  # the Ikeda range warning: stated in the summary
-        level2 = level2_verdict(ship_spec, tables, service_speed)
-        sweep2 = level2_against_kg(ship_spec, kgs, service_speed, tables=tables)
-    keep(figures.sgisc_level1_against_kg(sweep, out / "sgisc_parametric_roll_against_kg.png", loading.kg, level2=sweep2),
-         "IMO parametric-roll Level 1 and Level 2 verdicts against KG (constants from secondary sources)")
+    with stage("beam-sea response and IMO checks (in the second process)") as cb:
+        cb(0, 1)
+        side_written, side_summary = beside.result()
+        cb(1, 1)
+    written += side_written
 
     summary = {
         "ship": ship.name,
@@ -198,21 +182,7 @@ def run_demo(out_dir, quick: bool = False, progress=None) -> list[tuple[Path, st
     summary["design_search"] = {k: found[k] for k in ("objective", "best", "no_tank_objective", "objective_change",
                                                       "objective_reduction", "per_speed", "maps_computed")}
     summary["design_search"]["objective_units"] = found["units"]["objective"]
-    summary["sgisc_parametric_roll_level1"] = {
-        **{k: (level1[k].item() if level1[k].ndim == 0 else None) for k in ("delta_gm1", "gm", "ratio", "r_pr", "method",
-                                                                            "verdict", "vulnerable")},
-        "critical_kg_simplified": sweep.attrs["critical_kg_simplified"],
-        "critical_kg_alternative": sweep.attrs["critical_kg_alternative"],
-        "constants": level1.attrs["constants_checked_against_the_circular"]}
-    summary["sgisc_parametric_roll_level2"] = {
-        **{k: level2[k].item() for k in ("c1", "c1_upper", "c2", "c2_upper", "r_pr1", "r_pr2", "verdict", "vulnerable",
-                                         "service_speed", "roll_period")},
-        "undetermined": level2.attrs["undetermined"],
-        "critical_kg": sweep2.attrs["critical_kg"],
-        "critical_kg_note": sweep2.attrs["critical_kg_note"],
-        "roll_damping": level2.attrs["roll_damping"] + f" (outside the method's ranges: {level2.attrs['ikeda_outside_ranges']})",
-        "sea_states": "the 16 wave cases of C1 as sea states (the circular's scatter table not at hand)",
-        "constants": level2.attrs["constants_checked_against_the_circular"]}
+    summary.update(side_summary)
     path = out / "summary.json"
     path.write_text(to_json(summary) + "\n")
     keep(path, "numbers behind the figures (JSON)")
