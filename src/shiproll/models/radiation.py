@@ -303,7 +303,9 @@ class RadiationFit:
     def impulse_response(self, time) -> np.ndarray:
         """K(t) = Cr exp(Ar t) Br of the fit at ``time`` [s] (>= 0)."""
         t = np.atleast_1d(np.asarray(time, dtype=float))
-        return np.array([(self.cr @ linalg.expm(self.ar * tk) @ self.br)[0, 0] for tk in t])
+        if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
+            raise ShiprollInputError(f"time: expected finite times >= 0 s, received shape {t.shape}")
+        return (self.cr @ linalg.expm(self.ar[None, :, :] * t[:, None, None]) @ self.br)[:, 0, 0]
 
 
 def _reflect(q: np.ndarray) -> np.ndarray:
@@ -414,8 +416,8 @@ def fit_radiation(frequency, added_mass, damping, entry=(3, 3), max_order: int =
     b = _column(damping, "damping", w.size)
     i, j = _entry(entry)
     if i == j and np.any(b < 0):
-        raise ShiprollInputError(f"damping: a diagonal entry ({i}, {j}) must be >= 0 (radiated energy), "
-                                 f"received {b.min():g}")
+        raise ShiprollInputError(f"damping: expected values >= 0 on the diagonal entry ({i}, {j}) (radiated energy), "
+                                 f"received {b.min():g} at {w[np.argmin(b)]:g} rad/s")
     for name, value in (("min_order", min_order), ("max_order", max_order)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < MIN_ORDER:
             raise ShiprollInputError(f"{name}: expected an integer >= {MIN_ORDER}, received {value!r}")

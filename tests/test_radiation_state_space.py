@@ -1,0 +1,248 @@
+"""Cummins radiation in the time domain (shiproll.models.radiation, docs/theory.md section 14.7):
+the retardation kernel by cosine quadrature, A_inf by Ogilvie's relation, and the state-space fit of
+K(jw) = B(w) + j w (A(w) - A_inf) (Perez & Fossen 2008, 2009).
+
+Tiers: exact (a kernel that is rational, with known poles, zeros and A_inf, and its analytic inverse
+transform), cross-method (the bundled trawler table: the quadrature's K(t) against the fit's
+Cr exp(Ar t) Br, the fit's B and A against the table, the fit's A_inf against Ogilvie's), properties
+(stability, K(j0) = 0, passivity, decay), bad input.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import integrate
+
+from shiproll.errors import ShiprollInputError, ShiprollWarning
+from shiproll.models.radiation import (ENTRIES, fit_radiation, fit_radiation_table, high_frequency_tail,
+                                       ogilvie_added_mass_infinity, retardation_kernel)
+from shiproll.studies.hydrodynamics import precomputed_trawler, radiation_table
+
+# K(s) = sum_k b_k s / (s^2 + a1_k s + a0_k): P(0) = 0, relative degree 1, two lightly damped modes
+MODES = ((2.0e5, 0.8, 1.0), (1.5e5, 1.2, 6.0))  # (b [kg/s^2], a1 [1/s], a0 [1/s^2])
+A_INF = 3.0e5  # [kg]
+EXACT_FREQUENCY = np.linspace(0.05, 20.0, 400)  # [rad/s]
+
+
+def exact_response(s):
+    return sum(b * s / (s * s + a1 * s + a0) for b, a1, a0 in MODES)
+
+
+def exact_kernel(t):
+    """The inverse Laplace transform of b s / (s^2 + a1 s + a0): b exp(-sigma t) (cos(wd t) - sigma/wd sin(wd t))."""
+    out = np.zeros_like(t)
+    for b, a1, a0 in MODES:
+        sigma, wd = a1 / 2, np.sqrt(a0 - a1 * a1 / 4)
+        out += b * np.exp(-sigma * t) * (np.cos(wd * t) - sigma / wd * np.sin(wd * t))
+    return out
+
+
+def exact_table():
+    k = exact_response(1j * EXACT_FREQUENCY)
+    return EXACT_FREQUENCY, A_INF + k.imag / EXACT_FREQUENCY, k.real  # w, A(w), B(w)
+
+
+@pytest.fixture(scope="module")
+def exact_fit():
+    w, a, b = exact_table()
+    return fit_radiation(w, a, b, (3, 3))
+
+
+@pytest.fixture(scope="module")
+def trawler_table():
+    return radiation_table(precomputed_trawler())
+
+
+@pytest.fixture(scope="module")
+def trawler_fits(trawler_table):
+    return fit_radiation_table(trawler_table)
+
+
+def entry_columns(table, entry):
+    i, j = entry[0] - 3, entry[1] - 3
+    return table.frequency, table.added_mass[:, i, j], table.damping[:, i, j]
+
+
+# --- exact: a rational kernel ---------------------------------------------------------------------
+
+def test_exact_rational_kernel_poles_zeros_and_added_mass_recovered(exact_fit):
+    """A fourth-order kernel is fitted at order 4 (2 and 3 miss R^2 0.99), its poles, zeros and A_inf
+    to 1e-8 relative, with A_inf estimated (not given)."""
+    expected_den = np.polymul([1, MODES[0][1], MODES[0][2]], [1, MODES[1][1], MODES[1][2]])
+    expected_num = np.polyadd(np.polymul([MODES[0][0], 0], [1, MODES[1][1], MODES[1][2]]),
+                              np.polymul([MODES[1][0], 0], [1, MODES[0][1], MODES[0][2]]))
+    assert exact_fit.order == 4 and exact_fit.meets_criterion
+    assert np.sort_complex(exact_fit.poles) == pytest.approx(np.sort_complex(np.roots(expected_den)), rel=1e-8)
+    zeros = np.roots(np.trim_zeros(exact_fit.numerator, "f"))
+    assert np.sort_complex(zeros) == pytest.approx(np.sort_complex(np.roots(expected_num)), rel=1e-8, abs=1e-10)
+    assert exact_fit.numerator == pytest.approx(expected_num, rel=1e-8, abs=1e-6)  # s^3 .. s^0, P(0) = 0
+    assert exact_fit.added_mass_infinity == pytest.approx(A_INF, rel=1e-9)
+
+
+def test_exact_kernel_with_known_added_mass_recovered():
+    w, a, b = exact_table()
+    fit = fit_radiation(w, a, b, (5, 5), added_mass_infinity=A_INF)
+    assert fit.order == 4 and fit.added_mass_infinity == A_INF
+    assert np.sort_complex(fit.poles) == pytest.approx(
+        np.sort_complex(np.concatenate([np.roots([1, a1, a0]) for _, a1, a0 in MODES])), rel=1e-8)
+
+
+def test_exact_state_space_impulse_response_is_the_analytic_inverse_transform(exact_fit):
+    t = np.linspace(0.0, 30.0, 121)
+    k = exact_kernel(t)
+    assert np.max(np.abs(exact_fit.impulse_response(t) - k)) <= 1e-8 * np.max(np.abs(k))
+
+
+def test_exact_quadrature_kernel_is_the_analytic_inverse_transform():
+    """(2/pi) int B cos(w t) dw on the 400-point table (0.05 .. 20 rad/s, a power tail beyond) against the
+    analytic K(t): within 2e-3 of max |K| (the table's piecewise-linear B and its end at 20 rad/s);
+    a factor 2/pi slipped to 1/pi or pi/2 is off by 50 % or more."""
+    w, _, b = exact_table()
+    t = np.linspace(0.0, 30.0, 121)
+    k = exact_kernel(t)
+    assert np.max(np.abs(retardation_kernel(w, b, t) - k)) <= 2e-3 * np.max(np.abs(k))
+
+
+def test_exact_ogilvie_added_mass_infinity():
+    """Ogilvie's relation A(w) = A_inf - (1/w) int K sin(w t) dt over the table gives A_inf within 1e-4
+    (the tail beyond 20 rad/s is fitted, not exact); with the sin term's sign flipped it would be
+    2 mean(A) - A_inf, off by far more."""
+    w, a, b = exact_table()
+    assert ogilvie_added_mass_infinity(w, a, b) == pytest.approx(A_INF, rel=1e-4)
+
+
+def test_fit_frequency_response_is_the_fourier_transform_of_its_impulse_response(exact_fit):
+    """B_fit(w) = int_0^inf K(t) cos(w t) dt and A_fit(w) = A_inf - (1/w) int_0^inf K(t) sin(w t) dt (Ogilvie
+    1964), by quadrature of the fit's own Cr exp(Ar t) Br: ties the realisation to the transfer function and
+    the signs of frequency_response, damping and added_mass together."""
+    t = np.linspace(0.0, 60.0, 6001)
+    k = exact_fit.impulse_response(t)
+    for wk in (0.5, 1.0, 2.5):
+        cos_part = integrate.simpson(k * np.cos(wk * t), x=t)
+        sin_part = integrate.simpson(k * np.sin(wk * t), x=t)
+        scale = np.max(np.abs(exact_fit.damping(EXACT_FREQUENCY)))
+        assert abs(exact_fit.damping([wk])[0] - cos_part) <= 1e-6 * scale
+        assert exact_fit.added_mass([wk])[0] == pytest.approx(exact_fit.added_mass_infinity - sin_part / wk, rel=1e-6)
+
+
+def test_order_too_low_is_a_recorded_outcome_with_a_warning():
+    w, a, b = exact_table()
+    with pytest.warns(ShiprollWarning, match=r"no order up to 2"):
+        fit = fit_radiation(w, a, b, (3, 3), max_order=2)
+    assert fit.order == 2 and not fit.meets_criterion
+    assert min(fit.r2_damping, fit.r2_added_mass) < 0.99
+
+
+# --- cross-method: the bundled trawler table ------------------------------------------------------
+
+def test_trawler_fits_meet_the_criterion_at_low_order(trawler_fits):
+    orders = {entry: fit.order for entry, fit in trawler_fits.items()}
+    assert set(orders) == set(ENTRIES)
+    assert all(fit.meets_criterion and 2 <= fit.order <= 8 for fit in trawler_fits.values()), orders
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_trawler_fit_against_the_table(trawler_table, trawler_fits, entry):
+    """The fit's B(w) and A(w) - A_inf against the table over 0.3 .. 3.4 rad/s, computed here from the
+    fit's frequency response: R^2 >= 0.99 on both; the largest error within 4 % (B) and 8 % (A - A_inf) of
+    the entry's largest value (measured: B 1.6-3.7 %, A - A_inf 2.9-7.2 %, roll the largest)."""
+    w, a, b = entry_columns(trawler_table, entry)
+    fit = trawler_fits[entry]
+    fit_b, fit_a = fit.damping(w), fit.added_mass(w) - fit.added_mass_infinity
+    relative = a - fit.added_mass_infinity
+    for fitted, data in ((fit_b, b), (fit_a, relative)):
+        assert 1 - np.sum((fitted - data) ** 2) / np.sum((data - data.mean()) ** 2) >= 0.99
+    assert np.max(np.abs(fit_b - b)) <= 0.04 * np.max(np.abs(b))
+    assert np.max(np.abs(fit_a - relative)) <= 0.08 * np.max(np.abs(relative))
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_trawler_kernel_quadrature_against_state_space(trawler_table, trawler_fits, entry):
+    """K(t) by the cosine quadrature of the table (power tail beyond 3.4 rad/s) against Cr exp(Ar t) Br:
+    within 3 % of max |K| for t >= 1 s (measured 0.3-2.1 %) and 3 % in RMS over 0 .. 40 s (0.14-2.5 %).
+    Near t = 0 the two differ by how B goes on beyond the table (the fit's B falls as 1/w^2, the power
+    tail as 1/w^1.57 in roll): K(0) of roll 7.9e4 against 1.5e5, of the others within 7 %."""
+    w, _, b = entry_columns(trawler_table, entry)
+    t = np.linspace(0.0, 40.0, 401)
+    quadrature, state_space = retardation_kernel(w, b, t), trawler_fits[entry].impulse_response(t)
+    scale = np.max(np.abs(quadrature))
+    assert np.max(np.abs(quadrature - state_space)[t >= 1.0]) <= 0.03 * scale
+    assert np.sqrt(np.mean((quadrature - state_space) ** 2)) <= 0.03 * scale
+
+
+@pytest.mark.parametrize("entry", ENTRIES)
+def test_trawler_added_mass_infinity_against_ogilvie(trawler_table, trawler_fits, entry):
+    """The fit's A_inf (estimated jointly) against Ogilvie's least squares over the table: within 2.5 %
+    (measured 0.3-1.9 %)."""
+    w, a, b = entry_columns(trawler_table, entry)
+    assert trawler_fits[entry].added_mass_infinity == pytest.approx(ogilvie_added_mass_infinity(w, a, b), rel=0.025)
+
+
+# --- properties ---------------------------------------------------------------------------------
+
+FINE = np.concatenate([np.geomspace(1e-4, 1.0, 300), np.geomspace(1.0, 1e3, 600)[1:]])  # [rad/s]
+
+
+def test_trawler_fits_stable_zero_at_zero_frequency_passive_and_decaying(trawler_fits):
+    for entry, fit in trawler_fits.items():
+        assert np.all(fit.poles.real < 0), entry
+        assert fit.numerator[-1] == 0.0
+        assert abs(fit.frequency_response([1e-9])[0]) <= 1e-6 * np.max(np.abs(fit.frequency_response(FINE)))
+        k = fit.impulse_response(np.linspace(0, 10, 101))
+        assert abs(fit.impulse_response([200.0])[0]) <= 1e-6 * np.max(np.abs(k)), entry
+        if entry[0] == entry[1]:
+            assert np.all(fit.damping(FINE) >= 0), entry
+            assert fit.passive
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.1, 1.0), st.floats(0.1, 1.0), st.floats(0.3, 3.0)), min_size=1, max_size=2))
+def test_fits_of_passive_rational_kernels_are_stable_and_passive(modes):
+    """Any sum of modes b s / (s^2 + 2 zeta w0 s + w0^2) (b > 0: B >= 0): the fit is stable, passive and
+    reaches R^2 0.99 on B (computed here) at some order up to 6."""
+    w = np.linspace(0.05, 10.0, 200)
+    k = sum(b * 1e5 * 1j * w / (-(w * w) + 2j * zeta * w0 * w + w0 * w0) for b, zeta, w0 in modes)
+    fit = fit_radiation(w, 1e5 + k.imag / w, k.real, (4, 4), max_order=6)
+    assert np.all(fit.poles.real < 0)
+    assert np.all(fit.damping(FINE) >= 0)
+    assert 1 - np.sum((fit.damping(w) - k.real) ** 2) / np.sum((k.real - k.real.mean()) ** 2) >= 0.99
+
+
+def test_high_frequency_tail_of_a_power_law_is_exact():
+    w = np.linspace(0.5, 4.0, 15)
+    tail = high_frequency_tail(w, 7.0 / w**2.5)
+    assert tail.exponent == pytest.approx(2.5, rel=1e-12)
+    assert tail.damping([10.0])[0] == pytest.approx(7.0 / 10.0**2.5, rel=1e-12)
+
+
+def test_a_tail_that_cannot_be_fitted_warns_and_truncates():
+    w = np.linspace(0.5, 4.0, 15)
+    b = np.sin(3 * w)  # changes sign among the last points (an off-diagonal entry may)
+    with pytest.warns(ShiprollWarning, match="truncated"):
+        assert high_frequency_tail(w, b).exponent is None
+    with pytest.warns(ShiprollWarning, match="decays too slowly"):
+        assert high_frequency_tail(w, 1.0 / w**0.5).exponent is None
+
+
+# --- bad input ------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("call, names", [
+    (lambda w, a, b: fit_radiation(w[::-1], a, b), "frequency"),
+    (lambda w, a, b: fit_radiation(np.r_[w[:5], w[4], w[6:]], a, b), "frequency"),
+    (lambda w, a, b: fit_radiation(w, a[:-1], b), "added_mass"),
+    (lambda w, a, b: fit_radiation(w, a, np.c_[b, b]), "damping"),
+    (lambda w, a, b: fit_radiation(w, a, -b, (4, 4)), "damping"),
+    (lambda w, a, b: fit_radiation(w, a, b, max_order=1, min_order=1), "min_order"),
+    (lambda w, a, b: fit_radiation(w, a, b, max_order=1), "max_order"),
+    (lambda w, a, b: fit_radiation(w, a, b, entry=(2, 3)), "entry"),
+    (lambda w, a, b: fit_radiation(w, a, b, tail="cubic"), "tail"),
+    (lambda w, a, b: retardation_kernel(w, b, [-1.0, 0.0]), "time"),
+    (lambda w, a, b: fit_radiation_table({"frequency": w}), "table"),
+])
+def test_bad_input_is_one_line_naming_the_argument(call, names):
+    w, a, b = exact_table()
+    with pytest.raises(ShiprollInputError) as info:
+        call(w, a, b)
+    message = str(info.value)
+    assert message.startswith(names) and "expected" in message and "received" in message and "\n" not in message
