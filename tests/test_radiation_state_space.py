@@ -104,6 +104,18 @@ def test_exact_quadrature_kernel_is_the_analytic_inverse_transform():
     assert np.max(np.abs(retardation_kernel(w, b, t) - k)) <= 2e-3 * np.max(np.abs(k))
 
 
+def test_quadrature_is_exact_for_piecewise_linear_damping_ramped_from_zero():
+    """B = c on [w0, w1], truncated beyond (tail "none"), and B = c w / w0 below w0 (B(0) = 0 added below the
+    table): K(t) = (2c/pi) [(sin(w1 t) - sin(w0 t))/t + sin(w0 t)/t + (cos(w0 t) - 1)/(w0 t^2)] and
+    K(0) = (2c/pi) (w1 - w0/2), to rounding at every t (the transform of each linear piece is exact)."""
+    c, w0, w1 = 4.0e4, 0.8, 3.0
+    w = np.linspace(w0, w1, 12)
+    t = np.array([0.0, 1e-2, 0.37, 1.0, 2.5, 7.0, 40.0])  # the reference cancels to rounding below 1e-2 s
+    tt = t[1:]
+    expected = np.r_[c * (w1 - w0 / 2), c * (np.sin(w1 * tt) / tt + (np.cos(w0 * tt) - 1) / (w0 * tt**2))] * 2 / np.pi
+    assert retardation_kernel(w, np.full(w.size, c), t, tail="none") == pytest.approx(expected, rel=1e-9, abs=1e-9 * c)
+
+
 def test_exact_ogilvie_added_mass_infinity():
     """Ogilvie's relation A(w) = A_inf - (1/w) int K sin(w t) dt over the table gives A_inf within 1e-4
     (the tail beyond 20 rad/s is fitted, not exact); with the sin term's sign flipped it would be
