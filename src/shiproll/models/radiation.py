@@ -30,7 +30,9 @@ Transfer function synthesis as a ratio of two complex polynomials, IEEE Trans. A
 radiation force models for marine structures at zero speed, Modeling, Identification and Control
 29(1), 1-19. Perez, T., Fossen, T. I. (2009), A Matlab toolbox for parametric identification of
 radiation-force models of ships and offshore structures, Modeling, Identification and Control 30(1),
-1-15.
+1-15. Moore, B. C. (1981), Principal component analysis in linear systems: controllability,
+observability, and model reduction, IEEE Trans. Automatic Control 26(1), 17-32 (the balanced
+realisation).
 """
 
 from dataclasses import dataclass
@@ -82,7 +84,7 @@ def _entry(entry) -> tuple[int, int]:
 @dataclass(frozen=True)
 class HighFrequencyTail:
     """B(w) = B_last (w_last / w)^exponent beyond the last tabulated frequency w_last (continuous
-    there; docs/theory.md eq. 14.16), or nothing (``exponent`` None: B truncated at w_last)."""
+    there; docs/theory.md eq. 14.17), or nothing (``exponent`` None: B truncated at w_last)."""
 
     last_frequency: float  # [rad/s]
     last_damping: float  # [B's units]
@@ -182,7 +184,7 @@ def retardation_kernel(frequency, damping, time, tail: str = "power") -> np.ndar
 
 
 def ogilvie_added_mass_infinity(frequency, added_mass, damping, tail: str = "power") -> float:
-    """A_inf by Ogilvie's relation (1964), least squares over the table (docs/theory.md eq. 14.17).
+    """A_inf by Ogilvie's relation (1964), least squares over the table (docs/theory.md eq. 14.18).
 
     With K(t) the cosine transform of B, (1/w) int_0^inf K(t) sin(w t) dt = (2/pi) PV int_0^inf
     B(v) / (w^2 - v^2) dv, so that Ogilvie's A(w) = A_inf - (1/w) int_0^inf K(t) sin(w t) dt reads
@@ -330,7 +332,7 @@ def _numerator(s, target, q, weight, order):
 def _sanathanan_koerner(s, target, order):
     """Monic stable Q and P with P(0) = 0, deg P <= n - 1, minimising sum |P/Q - target|^2 by
     Sanathanan-Koerner iterations: each solves the linear least squares of P(s) - target Q(s), weighted
-    by 1 / |Q_previous(s)| (Sanathanan & Koerner 1963; Perez & Fossen 2009 section 4), Q's unstable
+    by 1 / |Q_previous(s)| (Sanathanan & Koerner 1963; Perez & Fossen 2009), Q's unstable
     roots mirrored after each step."""
     q = np.poly(-np.ones(order))  # start: all poles at -1 (frequencies scaled to order 1)
     num_powers = s[:, None] ** np.arange(order - 1, 0, -1)[None, :]
@@ -378,7 +380,7 @@ def fit_radiation(frequency, added_mass, damping, entry=(3, 3), max_order: int =
                   min_order: int = MIN_ORDER, added_mass_infinity: float | None = None,
                   tail: str = "power", criterion: float = R2_CRITERION) -> RadiationFit:
     """Fit a state-space model to one entry's K(jw) = B(w) + j w (A(w) - A_inf) (Perez & Fossen 2008,
-    2009; docs/theory.md eqs. 14.18-14.20).
+    2009; docs/theory.md eqs. 14.16, 14.19, 14.20).
 
     Parameters
     ----------
