@@ -319,10 +319,11 @@ def _reflect(q: np.ndarray) -> np.ndarray:
     return np.real(np.poly(roots))
 
 
-def _numerator(s, target, q, weight, order):
-    """Least-squares P (p_{n-1} .. p_1, P(0) = 0) of P(s) = target Q(s) for fixed Q, weight / |Q|."""
+def _numerator(s, target, q, order):
+    """Least-squares P (p_{n-1} .. p_1, P(0) = 0) of P(s)/Q(s) = target for fixed Q: P(s) = target Q(s)
+    weighted by 1 / |Q(s)|."""
     powers = s[:, None] ** np.arange(order - 1, 0, -1)[None, :]
-    scale = weight / np.abs(np.polyval(q, s))
+    scale = 1.0 / np.abs(np.polyval(q, s))
     lhs = powers * scale[:, None]
     rhs = target * np.polyval(q, s) * scale
     coef = np.linalg.lstsq(np.vstack([lhs.real, lhs.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)[0]
@@ -347,7 +348,7 @@ def _sanathanan_koerner(s, target, order):
             q = q_new
             break
         q = q_new
-    return _numerator(s, target, q, np.ones(s.size), order), q
+    return _numerator(s, target, q, order), q
 
 
 def _r2(fit, data) -> float:
@@ -478,6 +479,8 @@ def _rank(fit: RadiationFit):
 
 def _assemble(entry, order, num, den, a_inf, w, a, b, criterion) -> RadiationFit:
     ar, br, cr = _balanced(num, den)
+    for arr in (ar, br, cr, num, den):
+        arr.setflags(write=False)
     response = np.polyval(num, 1j * w) / np.polyval(den, 1j * w)
     fit_b, fit_a = response.real, response.imag / w
     r2_b, r2_a = _r2(fit_b, b), _r2(fit_a, a - a_inf)
