@@ -143,9 +143,10 @@ def test_the_model_takes_the_speed_terms_by_default_and_the_switch_removes_them(
             b0[0, 2] - b0[2, 0] + 2 * speed * a0[0, 0], rel=1e-12)
         assert stf[kernel.P_M33, i] == off[kernel.P_M33, i] and stf[kernel.P_B33, i] == off[kernel.P_B33, i]
         assert stf[kernel.P_D3C, i] == off[kernel.P_D3C, i] and stf[kernel.P_D5C, i] != off[kernel.P_D5C, i]
-        w = float(np.sqrt(GRAVITY * stf[kernel.P_WAVENUMBER, i]))
+        w = float(np.sqrt(GRAVITY * stf[kernel.P_WAVENUMBER, i]))  # w -> k -> w: equal to rounding, not bits
         force = bare.radiation.diffraction_at(w, math.pi)
-        assert off[kernel.P_D5C, i] == force[2].real and off[kernel.P_D5S, i] == -force[2].imag
+        assert off[kernel.P_D5C, i] == pytest.approx(force[2].real, rel=1e-12)
+        assert off[kernel.P_D5S, i] == pytest.approx(-force[2].imag, rel=1e-12)
     rows = slice(kernel.P_M33, kernel.P_D5S + 1)
     np.testing.assert_array_equal(still[rows], parameter_columns(replace(bare, radiation_mode="zero-speed"), ratios,
                                                                  np.full(2, 0.1), 0.0, math.pi)[rows])
