@@ -35,9 +35,9 @@ from shiproll.descriptions.constants import GRAVITY, SEA_WATER_DENSITY
 from shiproll.descriptions.hull import HullOffsets
 from shiproll.descriptions.restoring import DEFAULT_FIT_RANGES, RestoringPolynomial, canonical_terms, symmetry_mask
 from shiproll.errors import ShiprollInputError
-from shiproll.threads import in_blocks
 from shiproll.models.hydrostatics import (HullGeometry, clip_below, hydrostatics, longitudinal_direction,
                                          section_polygon, transverse_direction)
+from shiproll.threads import in_blocks
 
 #: states per block of the compiled restoring over many states, a block per thread at a time
 ROW_BLOCK = 256
