@@ -321,3 +321,25 @@ def test_the_record_at_a_ship_in_following_seas_has_the_folded_encounter_spectru
     ratio = average[tested] / target[tested]
     assert tested.sum() > 30 and np.any(tested & (we > GRAVITY / (4 * speed)))  # the overtaken branch alone, too
     assert np.all((ratio > low) & (ratio < high)), (ratio.min(), ratio.max(), low, high)
+
+
+@pytest.mark.parametrize("speed, heading", [(4.0, math.pi), (8.0, math.pi), (3.0, 0.0), (0.0, math.pi)])
+def test_components_for_a_record_at_the_moving_ship_resolve_it_in_encounter_frequency(speed, heading):
+    """Equal bins in wave frequency, met at speed U, lie |d omega_e / d omega| times wider apart: the count
+    must make every pair of neighbouring bin edges, mapped through the encounter relation itself, at most
+    2 pi / T apart, and 1 % fewer must not (the rule takes the slope at the band's end, a little more than
+    the last bin's mean slope)."""
+    from shiproll.descriptions.waves import encounter_frequency
+
+    duration = 1800.0
+    n = iw.components_for_duration(JONSWAP, duration, speed=speed, heading=heading)
+    lo, hi = iw.energy_band(JONSWAP)
+
+    def widest(count):
+        return np.abs(np.diff(encounter_frequency(np.linspace(lo, hi, count + 1), speed, heading))).max()
+
+    assert widest(n) <= 2 * math.pi / duration * (1 + 1e-9) < widest(int(0.99 * n))
+    if speed > 0 and heading == math.pi:
+        assert n > 2 * iw.components_for_duration(JONSWAP, duration)  # head seas: 2-3 times the count at rest
+    with pytest.warns(ShiprollWarning, match="as the ship meets them"):
+        iw.realize(JONSWAP, n - 1, 0, duration=duration, speed=speed, heading=heading)

@@ -168,15 +168,30 @@ class WaveComponents:
         return float(np.sum(self.amplitude**2) / 2.0)
 
 
-def components_for_duration(sea: SeaState, duration: float, lost_energy: float = DEFAULT_LOST_ENERGY) -> int:
-    """The fewest equal bins over the band whose width d omega is at most 2 pi / ``duration`` [s]: the
-    number of components a record of that duration can resolve (docs/theory.md section 14.2)."""
+def encounter_stretch(sea: SeaState, speed: float = 0.0, heading: float = math.pi,
+                      lost_energy: float = DEFAULT_LOST_ENERGY) -> float:
+    """The largest |d omega_e / d omega| = |1 - 2 omega U cos(beta) / g| over the band (eq. 14.6b): how much
+    wider equal bins in wave frequency lie apart in encounter frequency, at the ship sailing at ``speed``
+    U [m/s] into waves of ``heading`` beta [rad] (pi head seas); 1 at rest. Linear in omega, so its largest
+    magnitude is at an end of the band."""
     lo, hi = energy_band(sea, lost_energy)
-    return max(1, math.ceil((hi - lo) * duration / (2.0 * math.pi)))
+    return max(abs(1.0 - 2.0 * w * speed * math.cos(heading) / GRAVITY) for w in (lo, hi))
+
+
+def components_for_duration(sea: SeaState, duration: float, lost_energy: float = DEFAULT_LOST_ENERGY, *,
+                            speed: float = 0.0, heading: float = math.pi) -> int:
+    """The fewest equal bins over the band whose width, as the ship meets them, is at most 2 pi /
+    ``duration`` [s]: d omega max|d omega_e / d omega| <= 2 pi / T (:func:`encounter_stretch`), the number
+    of components a record of that duration at the ship resolves (docs/theory.md section 14.2, eq. 14.6a);
+    at rest (``speed`` 0) d omega <= 2 pi / T."""
+    lo, hi = energy_band(sea, lost_energy)
+    stretch = encounter_stretch(sea, speed, heading, lost_energy)
+    return max(1, math.ceil((hi - lo) * stretch * duration / (2.0 * math.pi)))
 
 
 def realize(sea: SeaState, components: int, seed, *, random_amplitudes: bool = False,
-            lost_energy: float = DEFAULT_LOST_ENERGY, duration: float | None = None) -> WaveComponents:
+            lost_energy: float = DEFAULT_LOST_ENERGY, duration: float | None = None, speed: float = 0.0,
+            heading: float = math.pi) -> WaveComponents:
     """A realization of ``sea`` by N = ``components`` random-phase components (docs/theory.md section 14.2).
 
     Parameters
@@ -193,8 +208,11 @@ def realize(sea: SeaState, components: int, seed, *, random_amplitudes: bool = F
     lost_energy : float
         The share of m0 outside the band (:func:`energy_band`), default 1e-3.
     duration : float, optional
-        The record's length [s]; a warning when d omega > 2 pi / duration (fewer components than the
-        record resolves, :func:`components_for_duration`).
+        The record's length [s]; a warning when the bins, as the ship meets them, lie more than 2 pi /
+        duration apart (fewer components than the record resolves, :func:`components_for_duration`).
+    speed, heading : float
+        The ship's speed U [m/s] and the waves' heading beta [rad] (pi head seas) for that warning only:
+        the realization itself is the sea's, whoever meets it.
 
     Notes
     -----
@@ -209,10 +227,12 @@ def realize(sea: SeaState, components: int, seed, *, random_amplitudes: bool = F
     lo, hi = energy_band(sea, lost_energy)
     edges = np.linspace(lo, hi, components + 1)
     width = (hi - lo) / components
-    if duration is not None and width * duration > 2.0 * math.pi * (1.0 + 1e-12):
-        warn(f"components: {components} components over {lo:.4g} to {hi:.4g} rad/s are {width:.3g} rad/s apart, more "
-             f"than 2 pi / duration = {2 * math.pi / duration:.3g} rad/s: a record of {duration:g} s resolves each one "
-             f"(its spectrum is a comb of lines); {components_for_duration(sea, duration, lost_energy)} resolve it")
+    met = width * (encounter_stretch(sea, speed, heading, lost_energy) if duration is not None else 1.0)
+    if duration is not None and met * duration > 2.0 * math.pi * (1.0 + 1e-12):
+        needed = components_for_duration(sea, duration, lost_energy, speed=speed, heading=heading)
+        warn(f"components: {components} components over {lo:.4g} to {hi:.4g} rad/s are up to {met:.3g} rad/s apart as "
+             f"the ship meets them, more than 2 pi / duration = {2 * math.pi / duration:.3g} rad/s: a record of "
+             f"{duration:g} s resolves each one (its spectrum is a comb of lines); {needed} resolve it")
     rng = np.random.default_rng(seed)
     frequency = edges[:-1] + rng.random(components) * width
     phase = rng.uniform(0.0, 2.0 * math.pi, components)
