@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -61,6 +62,7 @@ def test_flags_for_an_analytic_hull_and_the_bilge_keels(capsys):
     (["--preset", "trawler", "--level", "2", "--service-speed-kn", "8", "--bilge-keel-length", "-1"],
      ("--bilge-keel-length", "-1")),
     (["--preset", "trawler", "--service-speed-kn", "8"], ("--service-speed-kn", "--level 2")),
+    (["--preset", "trawler-hull", "--scatter", "README.md"], ("--scatter", "--level 2")),
     # Level 1's inputs at Level 2, where they would be ignored
     *[(["--preset", "trawler", "--level", "2", "--service-speed-kn", "8", flag, value], (flag, "a Level 1 input", value))
       for flag, value in (("--bilge-keel-area", "2.5"), ("--midship-coefficient", "0.9"), ("--full-load-draft", "2.2"),
@@ -117,3 +119,25 @@ def test_level2_json_and_netcdf(capsys, tmp_path):
     assert ds["largest_roll"].dims == ("sea_state", "speed_case") and ds["case_gm"].attrs["units"] == "m"
     assert "linear damping ratio 0.1" in ds.attrs["roll_damping"]
     assert ds.attrs["constants_checked_against_the_circular"].startswith("no")
+
+
+def test_level2_with_a_scatter_table_weighs_its_cells(capsys, tmp_path):
+    """--scatter: C2's sea states are the table's cells with counts, weighted by their share; a bad cell is a
+    one-line error naming the file, row and column."""
+    from shiproll.interfaces.cli import main
+
+    table = tmp_path / "scatter.csv"
+    table.write_text("Hs \\ Tz,6.5,8.5\n1.5,3,0\n2.5,0,1\n")
+    nc = tmp_path / "l2.nc"
+    code = main(["sgisc", "parametric-roll", "--preset", "trawler", "--level", "2", "--service-speed-kn", "8.4",
+                 "--scatter", str(table), "--json", "--out", str(nc)])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and 0 <= out["c2"] <= 1
+    ds = xr.open_dataset(nc)
+    np.testing.assert_allclose(ds["sea_weight"].values, [0.75, 0.25])
+    np.testing.assert_allclose(ds["significant_height"].values, [1.5, 2.5])
+    np.testing.assert_allclose(ds["zero_crossing_period"].values, [6.5, 8.5])
+    assert str(table) in ds.attrs["constants_checked_against_the_circular"]
+    table.write_text("Hs \\ Tz,6.5,8.5\n1.5,3,-1\n")
+    one_line_error(*run(capsys, "sgisc", "parametric-roll", "--preset", "trawler", "--level", "2", "--service-speed-kn",
+                        "8.4", "--scatter", str(table)), str(table), "row 2 column 3")

@@ -425,3 +425,67 @@ def test_a_roll_that_reaches_a_gz_table_cut_short_is_undetermined(ship, tables):
     assert float(ds["c2"]) == 0.0 and float(ds["c2_upper"]) >= float(full["c2"]) > CONSTANTS.r_pr2
     assert "sea state" in ds.attrs["undetermined"] and "20 deg" in ds.attrs["undetermined"]
     assert str(ds["verdict"].values) == "not vulnerable"  # C1 passes at this KG: the open rolls cannot change it
+
+
+# --- a user's wave scatter table -------------------------------------------------------------------------
+
+def _scatter_csv(path, heights, periods, counts):
+    rows = ["Hs \\ Tz," + ",".join(f"{t:.17g}" for t in periods)]
+    rows += [f"{h:.17g}," + ",".join(f"{c:g}" for c in row) for h, row in zip(heights, counts)]
+    path.write_text("# a scatter table for the test\n" + "\n".join(rows) + "\n")
+    return path
+
+
+def test_a_scatter_tables_cells_weight_c2_by_their_counts(ship, tables, tmp_path):
+    """MSC.1/Circ.1627: C2x = sum_j W_j C_j with W_j the sea state's share of the scatter table. A table made of
+    three of the data file's sea states (counts 1, 2 and 5, zeros elsewhere in its grid) must give each speed
+    case's C2x as those three states' outcomes in the run on the data file's sea states, weighted 1/8, 2/8, 5/8;
+    their effective waves and largest rolls are the same states'."""
+    from shiproll.descriptions.sgisc import load_wave_scatter, with_wave_scatter
+
+    base = level2_verdict(ship, tables, SERVICE_SPEED, kg=2.96)
+    exceeds = base["exceeds"].values
+    case = int(np.argmax(np.nansum(exceeds, axis=0)))  # the speed case in resonance
+    hit, miss = np.flatnonzero(exceeds[:, case] == 1), np.flatnonzero(exceeds[:, case] == 0)
+    chosen = [int(hit[0]), int(miss[0]), int(hit[-1]) if hit[-1] != hit[0] else int(miss[-1])]
+    h, t = CONSTANTS.sea_state_heights[chosen], CONSTANTS.sea_state_periods[chosen]
+    heights, periods = np.unique(h), np.unique(t)
+    counts = np.zeros((heights.size, periods.size))
+    for (hj, tj), c in zip(zip(h, t), (1.0, 2.0, 5.0)):
+        counts[np.searchsorted(heights, hj), np.searchsorted(periods, tj)] = c
+    scatter = load_wave_scatter(_scatter_csv(tmp_path / "scatter.csv", heights, periods, counts))
+    constants = with_wave_scatter(CONSTANTS, scatter)
+    assert constants.sea_state_weights.sum() == pytest.approx(1.0) and constants.sea_state_weights.size == 3
+    ds = level2_verdict(ship, level2_tables(ship, constants), SERVICE_SPEED, kg=2.96, constants=constants)
+    order = [chosen[[(hj, tj) for hj, tj in zip(h, t)].index((hs, tz))]
+             for hs, tz in zip(constants.sea_state_heights, constants.sea_state_periods)]
+    np.testing.assert_array_equal(ds["largest_roll"].values, base["largest_roll"].values[order])
+    weights = counts[np.nonzero(counts)] / counts.sum()
+    np.testing.assert_allclose(ds["c2_case"].values, weights @ exceeds[order], rtol=1e-12, atol=0)
+    assert 0 < float(ds["c2_case"][case]) < 1  # the weighting matters here
+    assert "the user's wave scatter table" in ds.attrs["constants_checked_against_the_circular"]
+
+
+@pytest.mark.parametrize("text, words", [
+    ("Hs,5.5,6.5\n1.5,1,2\n", None),
+    ("Hs,6.5,5.5\n1.5,1,2\n", ("row 1", "increasing")),
+    ("Hs,5.5,6.5\n1.5,1\n", ("row 2", "2 counts", "2 cells")),
+    ("Hs,5.5,6.5\n1.5,1,-2\n", ("row 2 column 3",)),
+    ("Hs,5.5,6.5\n1.5,1,x\n", ("row 2 column 3",)),
+    ("Hs,5.5,6.5\n2.5,1,2\n1.5,1,2\n", ("column 1", "increasing")),
+    ("Hs,5.5,6.5\n1.5,0,0\n", ("count > 0",)),
+    ("Hs,5.5,6.5\n", ("at least one row",)),
+])
+def test_scatter_table_file_is_checked_cell_by_cell(tmp_path, text, words):
+    from shiproll.descriptions.sgisc import load_wave_scatter
+
+    path = tmp_path / "scatter.csv"
+    path.write_text(text)
+    if words is None:
+        scatter = load_wave_scatter(path)
+        np.testing.assert_array_equal(scatter.counts, [[1.0, 2.0]])
+        return
+    with pytest.raises(ShiprollInputError) as error:
+        load_wave_scatter(path)
+    message = str(error.value)
+    assert str(path) in message and "\n" not in message and all(w in message for w in words), message

@@ -237,3 +237,89 @@ def load_parametric_roll_level2_constants(path=None) -> ParametricRollLevel2Cons
                                      "[level2_roll_simulation] duration_roll_periods", src, gt=0),
         sources={k: t["source"] for k, t in tables.items()}, checked={k: t["checked"] for k, t in tables.items()},
         document=head["document"], secondary=str(head.get("secondary", "")), path=src)
+
+
+@dataclass(frozen=True)
+class WaveScatter:
+    """A wave scatter table: the occurrences of sea states by significant wave height and zero-crossing
+    period (the form of IACS Recommendation No. 34's North Atlantic table, which shiproll does not bundle:
+    its numbers are not at hand from a source).
+
+    Attributes
+    ----------
+    significant_heights : numpy.ndarray
+        (nh,) H_s of the rows (bin centres) [m], increasing.
+    zero_crossing_periods : numpy.ndarray
+        (nt,) T_z of the columns (bin centres) [s], increasing.
+    counts : numpy.ndarray
+        (nh, nt) occurrences (or probabilities), >= 0, not all zero.
+    source : str
+        Where the table was read from.
+    """
+
+    significant_heights: np.ndarray
+    zero_crossing_periods: np.ndarray
+    counts: np.ndarray
+    source: str
+
+
+def _cell(text: str, name: str, src: str, **bounds) -> float:
+    """A CSV cell as a checked number (``number``'s bounds); its text in the error when it is not one."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise ShiprollInputError(f"{src}: {name}: expected a number, received {text!r}") from None
+    return number(value, name, src, **bounds)
+
+
+def load_wave_scatter(path) -> WaveScatter:
+    """A wave scatter table from a CSV file: a first row of a label and the T_z of the columns [s], then
+    one row per H_s [m] with its counts; lines starting with ``#`` are comments. Every cell is checked
+    (one-line errors naming the file, row and column)."""
+    import csv
+
+    src = str(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as handle:
+            rows = [(n, [cell.strip() for cell in row]) for n, row in enumerate(csv.reader(handle), start=1)
+                    if row and not row[0].lstrip().startswith("#") and any(cell.strip() for cell in row)]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ShiprollInputError(f"{src}: cannot read the wave scatter table: {exc}") from None
+    if len(rows) < 2:
+        raise ShiprollInputError(f"{src}: expected a header row of T_z [s] and at least one row of H_s [m] and counts, "
+                                 f"received {len(rows)} row(s)")
+    header_line, header = rows[0]
+    periods = np.array([_cell(v, f"row {header_line} column {c + 2} (T_z [s])", src, gt=0)
+                        for c, v in enumerate(header[1:])])
+    if periods.size == 0 or np.any(np.diff(periods) <= 0):
+        raise ShiprollInputError(f"{src}: row {header_line}: expected increasing zero-crossing periods T_z [s] after "
+                                 f"the first cell, received {header[1:]}")
+    heights, counts = [], []
+    for line, row in rows[1:]:
+        if len(row) != periods.size + 1:
+            raise ShiprollInputError(f"{src}: row {line}: expected H_s and {periods.size} counts, received "
+                                     f"{len(row)} cells")
+        heights.append(_cell(row[0], f"row {line} column 1 (H_s [m])", src, gt=0))
+        counts.append([_cell(v, f"row {line} column {c + 2} (count)", src, ge=0) for c, v in enumerate(row[1:])])
+    heights, counts = np.array(heights), np.array(counts)
+    if np.any(np.diff(heights) <= 0):
+        raise ShiprollInputError(f"{src}: column 1: expected increasing significant wave heights H_s [m], received "
+                                 f"{heights.tolist()}")
+    if not counts.sum() > 0:
+        raise ShiprollInputError(f"{src}: expected at least one count > 0, received none")
+    return WaveScatter(heights, periods, counts, src)
+
+
+def with_wave_scatter(constants: ParametricRollLevel2Constants, scatter: WaveScatter) -> ParametricRollLevel2Constants:
+    """The Level 2 constants with C2's sea states taken from ``scatter``: every cell with a count, weighted by
+    its share of the table's total (MSC.1/Circ.1627's C2 weights W_j = occurrences / total), in place of the
+    data file's sea states."""
+    from dataclasses import replace
+
+    rows, columns = np.nonzero(scatter.counts > 0)
+    weights = scatter.counts[rows, columns] / scatter.counts.sum()
+    key = "level2_sea_states"
+    return replace(constants, sea_state_heights=scatter.significant_heights[rows],
+                   sea_state_periods=scatter.zero_crossing_periods[columns], sea_state_weights=weights,
+                   sources={**constants.sources, key: f"the user's wave scatter table {scatter.source}"},
+                   checked={**constants.checked, key: False})

@@ -368,10 +368,12 @@ def _provenance_of_constants(constants: ParametricRollLevel2Constants) -> str:
         return "yes"
     unchecked = [k for k, c in constants.checked.items() if not c]
     own = [k for k in unchecked if constants.sources[k].startswith("shiproll's")]
-    quoted = [k for k in unchecked if k not in own]
+    users = [k for k in unchecked if constants.sources[k].startswith("the user's")]
+    quoted = [k for k in unchecked if k not in own and k not in users]
     parts = [f"{', '.join(quoted)} taken from {constants.secondary}"] if quoted else []
     if own:
         parts.append(f"{', '.join(own)} shiproll's own (not the circular's; see their sources)")
+    parts += [f"{k} from {constants.sources[k]}" for k in users]
     return "no: " + "; ".join(parts)
 
 

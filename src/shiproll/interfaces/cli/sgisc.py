@@ -78,6 +78,10 @@ def _kg_axis(against_kg, plot):
 @click.option("--constants", "constants_file", type=INPUT_FILE,
               help="The data file of the criteria's constants (default: shiproll/data/sgisc_parametric_roll.toml; "
                    "export and correct it to use other values).")
+@click.option("--scatter", "scatter_file", type=INPUT_FILE,
+              help="Level 2: a wave scatter table (CSV: a first row of a label and the T_z of the columns [s], then "
+                   "rows of H_s [m] and counts, e.g. IACS Rec. 34's North Atlantic table) whose cells weight C2's sea "
+                   "states, instead of the constants file's sea states.")
 @click.option("--sharp-bilge", is_flag=True, help="The ship has a sharp bilge (R_PR takes its fixed value).")
 @click.option("--midship-coefficient", type=FLOAT, help="C_m at the draft (default: from the offsets amidships).")
 @click.option("--full-load-draft", type=FLOAT, help="Draft at full load d_full [m] (default: the loading's draft).")
@@ -90,7 +94,7 @@ def _kg_axis(against_kg, plot):
 @json_option
 @out_option((".nc",), "the check's Dataset")
 def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge_keel_area, bilge_keel_length,
-                    bilge_keel_breadth, service_speed_kn, roll_damping_ratio, constants_file, sharp_bilge,
+                    bilge_keel_breadth, service_speed_kn, roll_damping_ratio, constants_file, scatter_file, sharp_bilge,
                     midship_coefficient, full_load_draft, route, against_kg, plot, as_json, out):
     """Parametric-roll vulnerability of a hull loading, Levels 1 and 2 of MSC.1/Circ.1627.
 
@@ -132,8 +136,10 @@ def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge
     constants = load_parametric_roll_constants(constants_file)
     if level == 2:
         return _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel_breadth, service_speed_kn,
-                       roll_damping_ratio, constants_file, sharp_bilge, against_kg, plot, as_json, out, constants)
-    for flag, value in (("--service-speed-kn", service_speed_kn), ("--roll-damping-ratio", roll_damping_ratio)):
+                       roll_damping_ratio, constants_file, scatter_file, sharp_bilge, against_kg, plot, as_json, out,
+                       constants)
+    for flag, value in (("--service-speed-kn", service_speed_kn), ("--roll-damping-ratio", roll_damping_ratio),
+                        ("--scatter", scatter_file)):
         if value is not None:
             raise ShiprollInputError(f"{flag}: a Level 2 input; expected --level 2, received --level {level}")
     offsets, loading = _offsets_and_loading(file, preset)
@@ -167,7 +173,7 @@ def parametric_roll(file, preset, level, draft, displacement, kg, density, bilge
 
 
 def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel_breadth, service_speed_kn,
-            roll_damping_ratio, constants_file, sharp_bilge, against_kg, plot, as_json, out, constants):
+            roll_damping_ratio, constants_file, scatter_file, sharp_bilge, against_kg, plot, as_json, out, constants):
     """``--level 2``: the ship (hull, loading and roll inertia) from a study file or preset."""
     from dataclasses import replace
 
@@ -175,7 +181,7 @@ def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel
     from shiproll.descriptions.files import HullShip, load_study, read_toml
     from shiproll.descriptions.hull import check_loading
     from shiproll.descriptions.presets import preset_path
-    from shiproll.descriptions.sgisc import load_parametric_roll_level2_constants
+    from shiproll.descriptions.sgisc import load_parametric_roll_level2_constants, load_wave_scatter, with_wave_scatter
     from shiproll.studies.sgisc_level2 import level2_tables, level2_verdict
 
     if service_speed_kn is None:
@@ -202,6 +208,8 @@ def _level2(file, preset, draft, displacement, kg, bilge_keel_length, bilge_keel
         loading = replace(loading, kg=_finite(kg, "--kg"))
     ship = replace(ship, loading=loading)
     level2_constants = load_parametric_roll_level2_constants(constants_file)
+    if scatter_file is not None:
+        level2_constants = with_wave_scatter(level2_constants, load_wave_scatter(scatter_file))
     kgs = _kg_axis(against_kg, plot)
     with _progress_factory()("GM and GZ on the waves") as progress:
         tables = level2_tables(ship, level2_constants, progress)
