@@ -17,8 +17,8 @@ import pytest
 
 from shiproll.descriptions.coupled import load_model_file
 from shiproll.descriptions.hull import HullOffsets
-from shiproll.models.restoring import (HydrostaticRestoring, TabulatedRestoring, floating_hull, froude_krylov_pitch_levers,
-                                       trapezoid_weights)
+from shiproll.models.hydrostatics import trapezoid_weights
+from shiproll.models.restoring import HydrostaticRestoring, TabulatedRestoring, floating_hull, froude_krylov_pitch_levers
 from shiproll.studies import coupled as study
 from shiproll.studies.hull import gz_curve
 

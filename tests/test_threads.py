@@ -5,7 +5,7 @@ import threading
 import numpy as np
 import pytest
 
-from shiproll.threads import in_blocks
+from shiproll.threads import on_threads
 
 
 @pytest.mark.parametrize("n, block, threads", [(0, 4, 2), (1, 4, 2), (10, 3, 2), (10, 3, 1), (64, 64, 4), (65, 8, 3)])
@@ -17,7 +17,7 @@ def test_every_index_runs_once_in_blocks_of_the_size(n, block, threads):
         spans.append((a, b))
         hits[a:b] += 1
 
-    in_blocks(run, n, block, threads)
+    on_threads(run, n, block, threads)
     assert (hits == 1).all()
     if threads > 1:  # on one thread the whole range is one call
         assert all(b - a == block for a, b in spans if b < n)
@@ -32,7 +32,7 @@ def test_blocks_run_on_several_threads():
         if a < 2:
             barrier.wait()  # the first two blocks wait for each other: two threads must run at once
 
-    in_blocks(run, 8, 1, 2)
+    on_threads(run, 8, 1, 2)
     assert len(seen) == 2
 
 
@@ -42,4 +42,4 @@ def test_an_error_in_a_block_is_raised():
             raise ValueError("block 5")
 
     with pytest.raises(ValueError, match="block 5"):
-        in_blocks(run, 10, 1, 2)
+        on_threads(run, 10, 1, 2)

@@ -15,7 +15,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numba
 
-__all__ = ["in_blocks", "thread_count"]
+__all__ = ["on_threads", "thread_count"]
 
 
 def thread_count(parallel: bool = True) -> int:
@@ -23,7 +23,7 @@ def thread_count(parallel: bool = True) -> int:
     return numba.get_num_threads() if parallel else 1
 
 
-def in_blocks(run: Callable[[int, int], None], n: int, block: int, threads: int | None = None) -> None:
+def on_threads(run: Callable[[int, int], None], n: int, block: int, threads: int | None = None) -> None:
     """``run(start, stop)`` over ``0 .. n`` in blocks of ``block`` (the last one shorter), on
     ``threads`` threads (default :func:`thread_count`); on this thread alone where there is one
     block or one thread. ``run`` must write only its own block's results; an exception in it is

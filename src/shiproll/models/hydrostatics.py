@@ -66,6 +66,16 @@ class Immersion:
     centre: np.ndarray
 
 
+def trapezoid_weights(x: np.ndarray) -> np.ndarray:
+    """The trapezoid rule's weight of each station (half of each neighbouring interval), the rule of
+    :meth:`HullGeometry.immersion` and of the compiled ``exact_restoring``."""
+    x = np.asarray(x, float)
+    w = np.zeros_like(x)
+    w[1:] += 0.5 * np.diff(x)
+    w[:-1] += 0.5 * np.diff(x)
+    return w
+
+
 class HullGeometry:
     """Section polygons of a hull, ready for clipping by inclined water planes.
 
@@ -90,8 +100,7 @@ class HullGeometry:
         self.length = offsets.length
         # the trapezoid rule over the stations as weights, so that a volume and its three moments are one
         # product (immersion() is the inner loop of every balance)
-        spacing = np.diff(self.x)
-        self._trapezoid = 0.5 * (np.concatenate([spacing, [0.0]]) + np.concatenate([[0.0], spacing]))
+        self._trapezoid = trapezoid_weights(self.x)
 
     def section_properties(self, levels, heel):
         """Immersed area, centroid y and z of every section below its level (in the heeled section plane)."""

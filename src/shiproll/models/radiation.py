@@ -319,6 +319,11 @@ def _reflect(q: np.ndarray) -> np.ndarray:
     return np.real(np.poly(roots))
 
 
+def _complex_lstsq(lhs, rhs) -> np.ndarray:
+    """Real x minimising |lhs x - rhs| for complex lhs and rhs (real and imaginary parts stacked)."""
+    return np.linalg.lstsq(np.vstack([lhs.real, lhs.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)[0]
+
+
 def _numerator(s, target, q, order):
     """Least-squares P (p_{n-1} .. p_1, P(0) = 0) of P(s)/Q(s) = target for fixed Q: P(s) = target Q(s)
     weighted by 1 / |Q(s)|."""
@@ -326,7 +331,7 @@ def _numerator(s, target, q, order):
     scale = 1.0 / np.abs(np.polyval(q, s))
     lhs = powers * scale[:, None]
     rhs = target * np.polyval(q, s) * scale
-    coef = np.linalg.lstsq(np.vstack([lhs.real, lhs.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)[0]
+    coef = _complex_lstsq(lhs, rhs)
     return np.concatenate([coef, [0.0]])
 
 
@@ -342,7 +347,7 @@ def _sanathanan_koerner(s, target, order):
         weight = 1.0 / np.abs(np.polyval(q, s))
         lhs = np.hstack([num_powers, -target[:, None] * den_powers]) * weight[:, None]
         rhs = target * s**order * weight
-        coef = np.linalg.lstsq(np.vstack([lhs.real, lhs.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)[0]
+        coef = _complex_lstsq(lhs, rhs)
         q_new = _reflect(np.concatenate([[1.0], coef[order - 1:]]))
         if np.allclose(q_new, q, rtol=1e-12, atol=1e-14):
             q = q_new
@@ -469,7 +474,7 @@ def _refit_with_added_mass(s, w, a, b, den, order, k_scale):
     target = (b + 1j * w * a) / k_scale
     column = 1j * w / k_scale  # the A_inf term moved to the left: P/Q + j w A_inf / k_scale = target
     lhs = np.hstack([powers, column[:, None]])
-    coef = np.linalg.lstsq(np.vstack([lhs.real, lhs.imag]), np.concatenate([target.real, target.imag]), rcond=None)[0]
+    coef = _complex_lstsq(lhs, target)
     return np.concatenate([coef[:-1], [0.0]]), float(coef[-1])
 
 

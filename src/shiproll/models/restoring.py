@@ -36,8 +36,8 @@ from shiproll.descriptions.hull import HullOffsets
 from shiproll.descriptions.restoring import DEFAULT_FIT_RANGES, RestoringPolynomial, canonical_terms, symmetry_mask
 from shiproll.errors import ShiprollInputError
 from shiproll.models.hydrostatics import (HullGeometry, clip_below, hydrostatics, longitudinal_direction,
-                                         section_polygon, transverse_direction)
-from shiproll.threads import in_blocks
+                                         section_polygon, transverse_direction, trapezoid_weights)
+from shiproll.threads import on_threads
 
 #: states per block of the compiled restoring over many states, a block per thread at a time
 ROW_BLOCK = 256
@@ -311,7 +311,7 @@ class HydrostaticRestoring:
         decay = self.decay_factors(wave_length) if wave_length else np.ones(self.geometry.x.size)
         out = np.empty((states.shape[0], 3))
         hull, decay = self.kernel_arguments(), np.ascontiguousarray(decay)
-        in_blocks(lambda a, b: exact_restoring_batch(*hull, k, decay, states[a:b], out[a:b]), len(states), ROW_BLOCK)
+        on_threads(lambda a, b: exact_restoring_batch(*hull, k, decay, states[a:b], out[a:b]), len(states), ROW_BLOCK)
         return add_horizontal_pitch_moment(out, states, self.horizontal_pitch_moment(wave_length))
 
 
@@ -529,16 +529,6 @@ TABLE_HEEL_STEP = math.radians(0.75)
 TABLE_LEVELS = 80
 
 
-def trapezoid_weights(x: np.ndarray) -> np.ndarray:
-    """The trapezoid rule's weight of each station (half of each neighbouring interval), the rule of
-    ``HullGeometry.immersion`` and of the compiled ``exact_restoring``."""
-    x = np.asarray(x, float)
-    w = np.zeros_like(x)
-    w[1:] += 0.5 * np.diff(x)
-    w[:-1] += 0.5 * np.diff(x)
-    return w
-
-
 class TabulatedRestoring:
     """The exact restoring of :class:`HydrostaticRestoring` from a table of its sections, for
     compiled speed (``shiproll.models._restoring_kernel.tabulated_restoring``).
@@ -631,8 +621,8 @@ class TabulatedRestoring:
         cos_rows, sin_rows = (np.broadcast_to(factor, (states.shape[0], factor.size))
                               for factor in self.wave_factors(wave_length))
         table = self.kernel_arguments()
-        in_blocks(lambda a, b: tabulated_restoring_batch(*table, cos_rows[a:b], sin_rows[a:b], states[a:b], out[a:b]),
-                  len(states), ROW_BLOCK)
+        on_threads(lambda a, b: tabulated_restoring_batch(*table, cos_rows[a:b], sin_rows[a:b], states[a:b], out[a:b]),
+                   len(states), ROW_BLOCK)
         return add_horizontal_pitch_moment(out, states, self.restoring.horizontal_pitch_moment(wave_length))
 
     def forces_on_waves(self, states, wave_rows) -> np.ndarray:
@@ -649,8 +639,9 @@ class TabulatedRestoring:
                                      f"{rows.shape}")
         out = np.empty((states.shape[0], 3))
         table = self.kernel_arguments()
-        in_blocks(lambda a, b: tabulated_restoring_batch(*table, rows[a:b, :stations], rows[a:b, stations:2 * stations],
-                                                         states[a:b], out[a:b]), len(states), ROW_BLOCK)
+        on_threads(lambda a, b: tabulated_restoring_batch(*table, rows[a:b, :stations],
+                                                          rows[a:b, stations:2 * stations], states[a:b], out[a:b]),
+                   len(states), ROW_BLOCK)
         out[:, 2] += states[:, 3] * (rows[:, -2] * np.cos(states[:, 4]) + rows[:, -1] * np.sin(states[:, 4]))
         return out
 

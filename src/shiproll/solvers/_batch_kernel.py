@@ -370,8 +370,8 @@ def _period_end(y, step, period, quiet_rows, quiet_level, settle_periods, period
 
 @njit(_KERNEL_SIGNATURE, cache=True, nogil=True, error_model="numpy")
 def integrate_chunks(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, chunk, first, last,
-                     quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, status, steps, event_time, maxima,
-                     minima, previous_maxima, previous_minima, mean, final, samples):
+                     quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, status, steps, event_time,
+                     maxima, minima, previous_maxima, previous_minima, mean, final, samples):
     """RK4 over the points of chunks ``first .. last - 1`` (of ``chunk`` points each); writes their
     outcomes into the out arrays. It releases the GIL, so that threads run disjoint chunk ranges in
     parallel (``solvers.batch``): one serial kernel to compile, not a parallel one beside it."""

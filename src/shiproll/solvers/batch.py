@@ -48,7 +48,7 @@ from shiproll.solvers._batch_kernel import (
     integrate_chunks,
 )
 from shiproll.solvers.settings import FIXED_STEP, MAX_PERIODS, MAX_SAMPLES, REFERENCE, IntegrationSettings
-from shiproll.threads import in_blocks, thread_count
+from shiproll.threads import on_threads, thread_count
 
 __all__ = ["CAPSIZED", "COMPLETED", "FAILED", "SETTLED", "STATUS_NAMES", "BatchResult", "EarlyStop", "integrate_batch",
            "integrate_reference"]
@@ -330,7 +330,7 @@ def integrate_batch(
                          batch.steps_per_period, batch.window_steps, batch.store_every, int(chunk), first, last, *stop,
                          status, steps, event_time, *records, samples)
 
-    in_blocks(run, n_chunks, 1, thread_count(parallel))  # the chunks on threads, each taking the next free one
+    on_threads(run, n_chunks, 1, thread_count(parallel))  # the chunks on threads, each taking the next free one
     maxima, minima, previous_maxima, previous_minima, mean, final = records
     stored = batch.store_every > 0
     return BatchResult(

@@ -10,7 +10,7 @@ import numpy as np
 
 from shiproll.errors import ShiprollInputError
 from shiproll.solvers._hill_kernel import hill_monodromy
-from shiproll.threads import in_blocks
+from shiproll.threads import on_threads
 
 BLOCK = 64  # points per block on a thread: a handful of points (root finding) stay on this thread
 
@@ -56,8 +56,8 @@ def monodromy(c, p, r, settings: HillSettings = DEFAULT_SETTINGS) -> np.ndarray:
     if valid.any():
         c, p, r = (np.ascontiguousarray(x[valid]) for x in flat)
         found = np.empty((c.size, 2, 2))
-        in_blocks(lambda a, b: hill_monodromy(c[a:b], p[a:b], r[a:b], settings.levels, settings.phase_per_segment,
-                                              found[a:b]), c.size, BLOCK)
+        on_threads(lambda a, b: hill_monodromy(c[a:b], p[a:b], r[a:b], settings.levels, settings.phase_per_segment,
+                                               found[a:b]), c.size, BLOCK)
         out[valid] = found
     return out.reshape(shape + (2, 2))
 

@@ -10,7 +10,7 @@ from numba import njit
 from scipy.integrate import solve_ivp
 
 from shiproll.models.wave_gz_roll import gz_on_wave, roll_rhs
-from shiproll.threads import in_blocks
+from shiproll.threads import on_threads
 
 
 def largest_roll_batch(tables, heel_step, table_of, xi_rate, inertia, b1, b2, b3, weight, phi0, dt, steps):
@@ -24,8 +24,8 @@ def largest_roll_batch(tables, heel_step, table_of, xi_rate, inertia, b1, b2, b3
     n = np.asarray(table_of).size
     largest = np.zeros(n)
     capsized = np.zeros(n, dtype=np.bool_)
-    in_blocks(lambda a, b: _largest_roll_cases(tables, heel_step, table_of[a:b], xi_rate[a:b], inertia, b1, b2, b3,
-                                               weight, phi0, dt[a:b], steps[a:b], largest[a:b], capsized[a:b]), n, 1)
+    on_threads(lambda a, b: _largest_roll_cases(tables, heel_step, table_of[a:b], xi_rate[a:b], inertia, b1, b2, b3,
+                                                weight, phi0, dt[a:b], steps[a:b], largest[a:b], capsized[a:b]), n, 1)
     return largest, capsized
 
 
