@@ -5,6 +5,12 @@ type ``RHS_TYPE``), so the kernel is compiled, and cached on disk, once for ever
 dispatcher-typed argument would make numba recompile it in every process and grow its cache.
 The one indirect call per RK stage per chunk costs nothing beside the chunk's work.
 
+A second function of the same type, ``update(t, y, scratch, p)``, may change the state after every
+accepted step (a discrete update: a controller sampled every n steps and its held output, monitor
+rows whose window maxima the records then give); ``scratch`` is a buffer of the state's shape it may
+use freely. Without one (``has_update`` 0) the kernel never calls it, and a run's arithmetic is that
+of RK4 alone. The solver stays physics-free: what an update does is the model's.
+
 Points live in columns (structure of arrays): the chunk's state is ``(n_state, m)`` and every
 loop runs over the points innermost, so that LLVM vectorises across points. Plain arrays only.
 
@@ -29,10 +35,12 @@ SETTLED = 3
 _VECTOR = types.float64[::1]
 _MATRIX = types.float64[:, ::1]
 RHS_SIGNATURE = types.void(_VECTOR, _MATRIX, _MATRIX, _MATRIX)  # rhs(t, y, dydt, p)
-RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
+RHS_TYPE = types.FunctionType(RHS_SIGNATURE)  # also update(t, y, scratch, p), changing y in place
 
 _KERNEL_SIGNATURE = types.void(
-    RHS_TYPE,
+    RHS_TYPE,  # rhs
+    RHS_TYPE,  # update
+    types.int64,  # has_update (0: update is never called)
     _MATRIX,  # y0 (n_state, n_points)
     _MATRIX,  # p (n_params, n_points)
     _VECTOR,  # dt (n_points,) [s]
@@ -131,11 +139,12 @@ def _stopped(g, code, event, steps, state, c, previous_done, prev_hi, prev_lo,
 
 
 @njit(cache=True, error_model="numpy")
-def _run_chunk(rhs, y0, p, dt_all, capsize_all, angle_index, total, period, window, store_every, quiet_rows,
-               quiet_level, settle_periods, periodic_rows, tolerance_all, start, stop, status, steps_out, event_time,
-               maxima, minima, previous_maxima, previous_minima, mean, final, samples):
+def _run_chunk(rhs, update, has_update, y0, p, dt_all, capsize_all, angle_index, total, period, window, store_every,
+               quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance_all, start, stop, status, steps_out,
+               event_time, maxima, minima, previous_maxima, previous_minima, mean, final, samples):
     """Points start .. stop - 1 through every step (or until they stop); their outcomes written into
-    the out arrays."""
+    the out arrays. With ``has_update``, ``update(t, y, k1, p)`` after every step (t = step dt)
+    changes the running points' state before that step's records, samples and early-stop checks."""
     m = stop - start
     n_state, n_par, n_periodic = y0.shape[0], p.shape[0], periodic_rows.shape[0]
     early = quiet_rows.shape[0] > 0
@@ -288,6 +297,12 @@ def _run_chunk(rhs, y0, p, dt_all, capsize_all, angle_index, total, period, wind
         # next step: its records and samples from here on are not written
         y, trial = trial, y
         state_buffer, trial_buffer = trial_buffer, state_buffer
+        if has_update != 0:
+            for j in range(mc):
+                t[j] = step * dt[j]
+            # k1 is free until the next step's first stage: the update's scratch; a point it makes
+            # non-finite fails at the next step
+            update(t, y, k1, par)
         if previous_from < step <= last_from:
             for s in range(n_state):
                 for j in range(mc):
@@ -369,14 +384,22 @@ def _period_end(y, step, period, quiet_rows, quiet_level, settle_periods, period
 
 
 @njit(_KERNEL_SIGNATURE, cache=True, nogil=True, error_model="numpy")
-def integrate_chunks(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, chunk, first, last,
-                     quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, status, steps, event_time,
-                     maxima, minima, previous_maxima, previous_minima, mean, final, samples):
+def integrate_chunks(rhs, update, has_update, y0, p, dt, capsize_angle, angle_index, total, period, window,
+                     store_every, chunk, first, last, quiet_rows, quiet_level, settle_periods, periodic_rows,
+                     tolerance, status, steps, event_time, maxima, minima, previous_maxima, previous_minima, mean,
+                     final, samples):
     """RK4 over the points of chunks ``first .. last - 1`` (of ``chunk`` points each); writes their
     outcomes into the out arrays. It releases the GIL, so that threads run disjoint chunk ranges in
-    parallel (``solvers.batch``): one serial kernel to compile, not a parallel one beside it."""
+    parallel (``solvers.batch``): one serial kernel to compile, not a parallel one beside it.
+    ``update`` (called only where ``has_update`` != 0) changes the state after every step."""
     n = y0.shape[1]
     for c in range(first, last):
-        _run_chunk(rhs, y0, p, dt, capsize_angle, angle_index, total, period, window, store_every, quiet_rows,
-                   quiet_level, settle_periods, periodic_rows, tolerance, c * chunk, min(n, (c + 1) * chunk),
-                   status, steps, event_time, maxima, minima, previous_maxima, previous_minima, mean, final, samples)
+        _run_chunk(rhs, update, has_update, y0, p, dt, capsize_angle, angle_index, total, period, window,
+                   store_every, quiet_rows, quiet_level, settle_periods, periodic_rows, tolerance, c * chunk,
+                   min(n, (c + 1) * chunk), status, steps, event_time, maxima, minima, previous_maxima,
+                   previous_minima, mean, final, samples)
+
+
+@njit(RHS_SIGNATURE, cache=True, error_model="numpy")
+def no_update(t, y, scratch, p):
+    """The update of a run without one (``has_update`` 0: never called)."""

@@ -15,6 +15,13 @@ float64; it fills ``dydt``. Written as loops over the points innermost, LLVM vec
 across points. It is compiled for that one signature and called through a function pointer, so
 the integrator is compiled once for every model.
 
+Discrete updates: a model whose state also changes at the steps (a controller sampled every n steps
+with its output held in between, a delay line, monitor rows such as a pump's delivered pressure or
+power, whose window maxima the records then give) passes ``update(t, y, scratch, p)``, an ``@njit``
+function of the right-hand side's signature: after every step, at t = k dt, it changes ``y`` of the
+chunk in place (``scratch`` is a free (n_state, m) buffer). The records, samples and early-stop
+checks see the updated state. The reference path takes the same update as a plain function.
+
 Time: each point has its own angular frequency ``omega`` [rad/s] (its encounter frequency),
 period ``T = 2 pi / omega`` and step ``dt = T / steps_per_period``; every point takes the same
 ``steps_per_period * periods`` steps from t = 0. The records are taken on the step grid: the
@@ -47,6 +54,7 @@ from shiproll.solvers._batch_kernel import (
     RHS_SIGNATURE,
     SETTLED,
     integrate_chunks,
+    no_update,
 )
 from shiproll.solvers.settings import FIXED_STEP, MAX_PERIODS, MAX_SAMPLES, REFERENCE, IntegrationSettings
 from shiproll.threads import on_threads, thread_count
@@ -256,6 +264,7 @@ def integrate_batch(
     store_every: int = 0,
     parallel: bool = True,
     early_stop: EarlyStop | None = None,
+    update=None,
 ) -> BatchResult:
     """Integrate y' = rhs(t, y; p) for every point by fixed-step RK4 and record the outcomes.
 
@@ -290,6 +299,12 @@ def integrate_batch(
     early_stop : EarlyStop or None
         Stop a point once it has settled (``SETTLED``); None: every point runs to the end unless
         it capsizes or fails.
+    update : numba ``@njit`` function or None
+        ``update(t, y, scratch, p)`` (the signature of ``rhs``) called after every step k with
+        t = k dt (m,) [s]: changes y (n_state, m) in place, a discrete update such as a sampled
+        controller and its held output, or monitor rows; ``scratch`` (n_state, m) is free to use.
+        The step's records, samples and early-stop checks see the updated state; a state it makes
+        non-finite fails at the next step. None: no update (RK4 alone, the same bits as without).
 
     Returns
     -------
@@ -311,6 +326,11 @@ def integrate_batch(
     """
     if not isinstance(rhs, Dispatcher):
         raise ShiprollInputError(f"rhs: expected a numba @njit function rhs(t, y, dydt, p), received {rhs!r}")
+    if update is not None and not isinstance(update, Dispatcher):
+        raise ShiprollInputError(f"update: expected a numba @njit function update(t, y, scratch, p) or None, "
+                                 f"received {update!r}")
+    has_update = int(update is not None)
+    update = no_update if update is None else update
     if chunk is None:
         chunk = getattr(rhs, "chunk", DEFAULT_CHUNK)
     if not _is_int(chunk) or chunk < 1:
@@ -327,9 +347,9 @@ def integrate_batch(
     n_chunks = -(-n_points // chunk)
 
     def run(first, last):
-        integrate_chunks(rhs, batch.y0, batch.p, batch.dt, batch.capsize_angle, batch.angle_index, batch.total_steps,
-                         batch.steps_per_period, batch.window_steps, batch.store_every, int(chunk), first, last, *stop,
-                         status, steps, event_time, *records, samples)
+        integrate_chunks(rhs, update, has_update, batch.y0, batch.p, batch.dt, batch.capsize_angle, batch.angle_index,
+                         batch.total_steps, batch.steps_per_period, batch.window_steps, batch.store_every, int(chunk),
+                         first, last, *stop, status, steps, event_time, *records, samples)
 
     on_threads(run, n_chunks, 1, thread_count(parallel))  # the chunks on threads, each taking the next free one
     maxima, minima, previous_maxima, previous_minima, mean, final = records
@@ -354,6 +374,7 @@ def integrate_reference(
     record_periods: int = FIXED_STEP.record_periods,
     store_every: int = 0,
     settings: IntegrationSettings = REFERENCE,
+    update_python: Callable[[float, np.ndarray, np.ndarray], np.ndarray] | None = None,
 ) -> BatchResult:
     """:func:`integrate_batch` by scipy ``solve_ivp``, one point at a time: the reference path.
 
@@ -363,9 +384,18 @@ def integrate_reference(
     ``solve_ivp``; a point whose slope at the start is not finite fails at t = 0 (the compiled
     path: after its first step), and a later failure is where the solver stopped. Every point runs
     to its end or its event (no early stop). Other parameters as in :func:`integrate_batch`.
+
+    ``update_python(t_k, y, p_column) -> y_new`` (a new array) is the discrete update of
+    :func:`integrate_batch`'s ``update``: the point is then integrated from step time to step time
+    (t_k = k dt, one ``solve_ivp`` per step, slow: for short runs), the update applied at each, and
+    the records and samples taken from the updated states; a capsize inside a step is its event. A
+    state the update makes non-finite fails at t_k (the compiled path: after the next step).
     """
     if not callable(rhs_python):
         raise ShiprollInputError(f"rhs_python: expected a function rhs(t, y, p_column), received {rhs_python!r}")
+    if update_python is not None and not callable(update_python):
+        raise ShiprollInputError(f"update_python: expected a function update(t, y, p_column) -> new y or None, "
+                                 f"received {update_python!r}")
     batch = _check(y0, p, omega, steps_per_period, periods, record_periods, angle_index, capsize_angle,
                    store_every)
     n_state, n_points = batch.y0.shape
@@ -379,8 +409,12 @@ def integrate_reference(
     total, window, index = batch.total_steps, batch.window_steps, batch.angle_index
     for i in range(n_points):
         dt, cap, start = batch.dt[i], batch.capsize_angle[i], batch.y0[:, i]
-        code, event, final[:, i], solution = _reference_run(rhs_python, start, batch.p[:, i], total * dt, index, cap,
-                                                            settings)
+        if update_python is None:
+            code, event, final[:, i], solution = _reference_run(rhs_python, start, batch.p[:, i], total * dt, index,
+                                                                cap, settings)
+        else:
+            code, event, final[:, i], solution = _reference_run_updated(rhs_python, update_python, start,
+                                                                        batch.p[:, i], dt, total, index, cap, settings)
         status[i], event_time[i] = code, event
         reached = total * dt if code == COMPLETED else event
         integrated[i] = min(total, math.ceil(reached / dt - 1e-9))
@@ -405,39 +439,88 @@ def integrate_reference(
     )
 
 
-def _reference_run(rhs_python, y0, p_column, t_end, angle_index, capsize_angle, settings):
-    """One point by solve_ivp: (status, event time, final state, dense solution or None)."""
-    if not np.all(np.isfinite(y0)):
-        return FAILED, 0.0, y0, None
-    if abs(y0[angle_index]) >= capsize_angle:
-        return CAPSIZED, 0.0, y0, None
+def _start_outcome(rhs_python, t, y, p_column, angle_index, capsize_angle):
+    """(status, t, y) of a point that cannot start an integration at (t, y), or None."""
+    if not np.all(np.isfinite(y)):
+        return FAILED, t, y
+    if abs(y[angle_index]) >= capsize_angle:
+        return CAPSIZED, t, y
     with np.errstate(over="ignore", invalid="ignore"):
-        start_slope = np.asarray(rhs_python(0.0, y0, p_column), dtype=float)
+        start_slope = np.asarray(rhs_python(t, y, p_column), dtype=float)
     if not np.all(np.isfinite(start_slope)):
         # solve_ivp's first step size would be NaN, and it would never return
-        return FAILED, 0.0, y0, None
+        return FAILED, t, y
+    return None
+
+
+def _capsize_events(angle_index, capsize_angle):
+    """solve_ivp's terminal event at |y[angle_index]| = capsize_angle, rising; None for no capsize angle."""
+    if not np.isfinite(capsize_angle):
+        return None
+
+    def capsize(t, y):
+        return abs(y[angle_index]) - capsize_angle
+
+    capsize.terminal = True
+    capsize.direction = 1
+    return [capsize]
+
+
+def _solve(rhs_python, p_column, span, y0, events, settings, dense_output):
+    """solve_ivp of one point over ``span``, and where it stopped: (status, event time, final state)
+    with status None where it ran through ``span``."""
 
     def f(t, y):
         return rhs_python(t, y, p_column)
 
-    events = None
-    if np.isfinite(capsize_angle):
-
-        def capsize(t, y):
-            return abs(y[angle_index]) - capsize_angle
-
-        capsize.terminal = True
-        capsize.direction = 1
-        events = [capsize]
     with np.errstate(over="ignore", invalid="ignore"):
-        sol = solve_ivp(f, (0.0, t_end), y0, method=settings.method, rtol=settings.rtol, atol=settings.atol,
-                        events=events, dense_output=True)
+        sol = solve_ivp(f, span, y0, method=settings.method, rtol=settings.rtol, atol=settings.atol,
+                        events=events, dense_output=dense_output)
     finite = np.all(np.isfinite(sol.y), axis=0)
     if not finite.all():
         first_bad = int(np.argmin(finite))
-        return FAILED, float(sol.t[first_bad]), sol.y[:, first_bad - 1], sol.sol
+        return sol, (FAILED, float(sol.t[first_bad]), sol.y[:, first_bad - 1])
     if sol.status == 1:
-        return CAPSIZED, float(sol.t_events[0][0]), sol.y[:, -1], sol.sol
+        return sol, (CAPSIZED, float(sol.t_events[0][0]), sol.y[:, -1])
     if sol.status == 0:
-        return COMPLETED, math.nan, sol.y[:, -1], sol.sol
-    return FAILED, float(sol.t[-1]), sol.y[:, -1], sol.sol
+        return sol, None
+    return sol, (FAILED, float(sol.t[-1]), sol.y[:, -1])
+
+
+def _reference_run(rhs_python, y0, p_column, t_end, angle_index, capsize_angle, settings):
+    """One point by solve_ivp: (status, event time, final state, dense solution or None)."""
+    start = _start_outcome(rhs_python, 0.0, y0, p_column, angle_index, capsize_angle)
+    if start is not None:
+        return *start, None
+    sol, stopped = _solve(rhs_python, p_column, (0.0, t_end), y0, _capsize_events(angle_index, capsize_angle),
+                          settings, dense_output=True)
+    if stopped is not None:
+        return *stopped, sol.sol
+    return COMPLETED, math.nan, sol.y[:, -1], sol.sol
+
+
+def _reference_run_updated(rhs_python, update_python, y0, p_column, dt, total, angle_index, capsize_angle, settings):
+    """One point by solve_ivp from step time to step time, ``update_python`` applied at each:
+    (status, event time, final state, its updated states at step times or None)."""
+    start = _start_outcome(rhs_python, 0.0, y0, p_column, angle_index, capsize_angle)
+    if start is not None:
+        return *start, None
+    events = _capsize_events(angle_index, capsize_angle)
+    states = np.full((total + 1, y0.size), np.nan)  # after each step; NaN from where the point stopped
+    states[0] = y0
+
+    def at_steps(times):
+        """The updated states (n_state, len(times)) at ``times`` on the step grid (k dt)."""
+        return states[np.rint(np.asarray(times) / dt).astype(np.int64)].T
+
+    y = y0
+    for k in range(1, total + 1):
+        sol, stopped = _solve(rhs_python, p_column, ((k - 1) * dt, k * dt), y, events, settings, dense_output=False)
+        if stopped is not None:
+            return *stopped, at_steps
+        y = np.asarray(update_python(k * dt, sol.y[:, -1], p_column), dtype=float)
+        states[k] = y
+        start = _start_outcome(rhs_python, k * dt, y, p_column, angle_index, capsize_angle)
+        if start is not None:
+            return *start, at_steps
+    return COMPLETED, math.nan, y, at_steps
