@@ -25,20 +25,23 @@ BEFORE_UPDATE = Path(__file__).parent / "data" / "batch_bits_before_update.npz"
 
 @njit(cache=True)
 def decay_rhs(t, y, dydt, p):
-    """Row 0: y' = -y; rows 1 (the counter) and 2 (the hold) change only at the updates."""
+    """Row 0: y' = -y; rows 1 (the counter), 2 (the hold) and 3 (the update's time) change only at
+    the updates."""
     for j in range(t.shape[0]):
         dydt[0, j] = -y[0, j]
         dydt[1, j] = 0.0
         dydt[2, j] = 0.0
+        dydt[3, j] = 0.0
 
 
 @njit(cache=True)
 def count_and_hold(t, y, scratch, p):
-    """Row 1 counts the steps; row 2 holds row 0 as sampled every p[0] steps."""
+    """Row 1 counts the steps; row 2 holds row 0 as sampled every p[0] steps; row 3 is t."""
     for j in range(t.shape[0]):
         y[1, j] += 1.0
         if y[1, j] % p[0, j] == 0.0:
             y[2, j] = y[0, j]
+        y[3, j] = t[j]
 
 
 def rk4_decay(dt, steps):
@@ -51,7 +54,7 @@ def rk4_decay(dt, steps):
 def test_a_counter_and_a_hold_updated_after_every_step_are_what_their_update_says():
     interval = np.array([3.0, 1.0, 5.0])
     omega = np.array([1.0, 2.0, 1.5])
-    y0 = np.vstack([np.ones(3), np.zeros(3), np.ones(3)])
+    y0 = np.vstack([np.ones(3), np.zeros(3), np.ones(3), np.zeros(3)])
     spp, periods, record = 24, 4, 1
     total = spp * periods
     res = integrate_batch(decay_rhs, y0, interval[None, :], omega, angle_index=0, capsize_angle=np.inf,
@@ -61,6 +64,7 @@ def test_a_counter_and_a_hold_updated_after_every_step_are_what_their_update_say
     steps = np.arange(total + 1)
     # the records and samples see the state after the update: the counter is the step number
     np.testing.assert_array_equal(res.samples[:, 1, :], np.repeat(steps[:, None], 3, axis=1))
+    np.testing.assert_array_equal(res.samples[:, 3, :], res.sample_times)  # the update runs at t = k dt
     np.testing.assert_array_equal(res.maxima[1], total)
     np.testing.assert_array_equal(res.minima[1], total - spp * record + 1)
     np.testing.assert_array_equal(res.previous_maxima[1], total - spp * record)
@@ -200,7 +204,7 @@ def test_an_update_that_changes_nothing_changes_no_bit():
 @pytest.mark.parametrize("update", [lambda t, y, scratch, p: None, "count", 3])
 def test_an_update_that_is_not_compiled_is_refused_by_name(update):
     with pytest.raises(ShiprollInputError, match=r"^update: expected a numba @njit function"):
-        integrate_batch(decay_rhs, np.ones((3, 1)), np.ones((1, 1)), np.ones(1), angle_index=0,
+        integrate_batch(decay_rhs, np.ones((4, 1)), np.ones((1, 1)), np.ones(1), angle_index=0,
                         capsize_angle=np.inf, steps_per_period=8, periods=2, record_periods=1, update=update)
 
 
