@@ -389,7 +389,8 @@ def integrate_reference(
     :func:`integrate_batch`'s ``update``: the point is then integrated from step time to step time
     (t_k = k dt, one ``solve_ivp`` per step, slow: for short runs), the update applied at each, and
     the records and samples taken from the updated states; a capsize inside a step is its event. A
-    state the update makes non-finite fails at t_k (the compiled path: after the next step).
+    state the update makes non-finite fails, and one it moves to the capsize angle capsizes, at t_k
+    (the compiled path: at the next step).
     """
     if not callable(rhs_python):
         raise ShiprollInputError(f"rhs_python: expected a function rhs(t, y, p_column), received {rhs_python!r}")
