@@ -33,6 +33,8 @@ A model file is a TOML file with the sections below (unknown sections and keys a
              L_x [m forward of G] and duct_height_above_roll_axis L_z [m above G]; and head_loss K [-],
              friction_factor [-], pump_power [W], pressure_difference [Pa] (Neves et al. 2007 eq. 5,
              zero by default: a passive tank)
+[controller] an active tank: the pump in the duct and its law (``shiproll.descriptions.controller``:
+             law, the pump's limits, sampling and delay, the gains); none: the passive tank
 [waves]      froude_number [-] | speed_kn [kn], heading_deg (180 head seas, 0 following),
              frequency_ratio (w_e / w4) [-], amplitude [m]
 [simulation] duration [s] (a single run), periods (encounter periods of each map point),
@@ -48,6 +50,7 @@ import numpy as np
 
 from shiproll.descriptions._checks import _where, damping_ratio, integer, no_unknown_keys, number, ship_speed
 from shiproll.descriptions.constants import GRAVITY
+from shiproll.descriptions.controller import CONTROLLER_KEYS, Controller, controller_from_mapping
 from shiproll.descriptions.files import KNOT, SHIP_KEYS, HullShip, read_toml, ship_from_mapping
 from shiproll.descriptions.ship import RollShip
 from shiproll.descriptions.tank import TANK_KEYS, UTank
@@ -90,7 +93,7 @@ WAVE_KEYS = {"froude_number", "speed_kn", "heading_deg", "frequency_ratio", "amp
 SIMULATION_KEYS = {"duration", "periods", "steps_per_period", "record_periods", "initial_heel_deg", "capsize_angle_deg"}
 MAP_KEYS = {"frequency_ratio", "wave_amplitude"}
 SECTIONS = {"model": MODEL_KEYS, "tank": TANK_KEYS | TANK_EXTRA_KEYS, "waves": WAVE_KEYS,
-            "simulation": SIMULATION_KEYS, "map": MAP_KEYS}
+            "simulation": SIMULATION_KEYS, "map": MAP_KEYS, "controller": CONTROLLER_KEYS}
 
 
 @dataclass(frozen=True)
@@ -107,6 +110,7 @@ class TankPlacement:
     friction_factor: float = 0.0
     pump_power: float = 0.0
     pressure_difference: float = 0.0
+    controller: Controller | None = None
 
     def __post_init__(self):
         src = self.tank.name
@@ -114,6 +118,9 @@ class TankPlacement:
             object.__setattr__(self, key, number(getattr(self, key), key, src))
         for key in ("head_loss", "friction_factor"):
             object.__setattr__(self, key, number(getattr(self, key), key, src, ge=0))
+        if self.controller is not None and not isinstance(self.controller, Controller):
+            raise ShiprollInputError(f"{src}: controller: expected a Controller or None, received "
+                                     f"{type(self.controller).__name__}")
 
     @classmethod
     def of(cls, tank: UTank, **extras) -> "TankPlacement":
@@ -122,7 +129,13 @@ class TankPlacement:
 
     @property
     def extras(self) -> dict:
-        return {k: getattr(self, k) for k in ("head_loss", "friction_factor", "pump_power", "pressure_difference")}
+        return {k: getattr(self, k) for k in ("head_loss", "friction_factor", "pump_power", "pressure_difference",
+                                              "controller")}
+
+    @property
+    def active(self) -> bool:
+        """Whether a controller drives a pump in the duct (``shiproll.models.active_tank``)."""
+        return self.controller is not None and self.controller.active
 
 
 @dataclass(frozen=True)
@@ -369,12 +382,17 @@ def model_from_mapping(data: dict, path: Path) -> ModelFile:
         if not t:
             raise ShiprollInputError(f"{path}: missing section [tank] (the {kind} model has a tank)")
         extras = {k: t[k] for k in TANK_EXTRA_KEYS if k in t}
+        if "controller" in data:
+            extras["controller"] = controller_from_mapping(data["controller"], f"{path} [controller]")
         tank = TankPlacement.of(UTank.from_mapping({k: v for k, v in t.items() if k not in extras}, f"{path} [tank]"), **extras)
         if kind == "roll-tank":
             ship.roll_ship()  # a roll-tank ship needs its displacement: say so now
     elif t:
         raise ShiprollInputError(f"{path}: [tank] is given but the {kind} model has no tank; use kind = '{kind}-tank' "
                                  "or 'roll-tank', or remove [tank]")
+    elif "controller" in data:
+        raise ShiprollInputError(f"{path}: [controller] is given but the {kind} model has no tank for its pump; use "
+                                 f"kind = '{kind}-tank' or 'roll-tank', or remove [controller]")
     w = _section(data, "waves", path, WAVE_KEYS)
     encounter, speed_kn = _encounter(w, f"{path} [waves]")
     s = _section(data, "simulation", path, SIMULATION_KEYS)

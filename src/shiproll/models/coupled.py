@@ -32,10 +32,15 @@ import numpy as np
 from numba import njit
 
 from shiproll.models._restoring_kernel import tabulated_restoring, upright_restoring
+from shiproll.models.active_tank import N_CONTROLLER_STATES, controller_rates, controller_update
 from shiproll.models.coupled_tank import N_PARAMETERS as N_TANK_PARAMETERS
+from shiproll.models.coupled_tank import P_CONTROLLER as TANK_CONTROLLER
 from shiproll.models.coupled_tank import friction_rate, tank_terms
 
 N_STATE = 8
+# an active tank's kernels carry the controller's rows after the mechanical ones
+# (``shiproll.models.active_tank``: rows N_STATE + X_*)
+N_CONTROLLED_STATE = N_STATE + N_CONTROLLER_STATES
 # LLVM's fast-math flags that fuse multiply-adds and allow reciprocals. Not "reassoc": with it the code
 # LLVM makes depends on where the kernel is compiled (compiled fresh and loaded from numba's cache, the
 # same kernel gives other last bits), and a sweep must give the same bits on every worker and after a
@@ -79,6 +84,7 @@ P_WAVENUMBER = 21  # k = 2 pi / lambda [1/m] (the exact restoring)
 P_DIRECTION = 22  # sign(cos heading): -1 head seas (chi = -w_e t + chi_0), +1 following
 P_RESTORING = 23  # then 3 * N_TERMS coefficients: force f (Z, K, M), term t at P_RESTORING + f * N_TERMS + t
 P_TANK = P_RESTORING + 3 * N_TERMS
+P_CONTROLLER = P_TANK + TANK_CONTROLLER  # the active tank's block (``shiproll.models.active_tank``: P_CONTROLLER + C_*)
 N_PARAMETERS = P_TANK + N_TANK_PARAMETERS
 # The exact restoring's columns have two more rows per station of the hull from here: the point's wave
 # along the hull, kappa_s cos(k (x_s - x_G)) for every station s, then kappa_s sin(k (x_s - x_G)), with
@@ -99,7 +105,8 @@ S_COS_CHI, S_SIN_CHI, S_COS_PHI, S_SIN_PHI, S_COS_THETA, S_SIN_THETA, S_TAN_TAU,
 S_POWERS = 8  # 3 x 4 rows: x^0 ... x^3 of z, phi, theta
 S_WAVES = S_POWERS + 12  # the WAVE_FACTORS
 S_RESTORING = S_WAVES + WAVE_FACTORS.shape[0]  # Z, K, M
-N_SCRATCH = S_RESTORING + 3
+S_PUMP_FORCE = S_RESTORING + 3  # an active tank's pump force A_r Delta_p along the U [N] (0: passive)
+N_SCRATCH = S_PUMP_FORCE + 1
 
 
 @njit(cache=True, inline="always")
@@ -130,6 +137,7 @@ def _roll_and_tank_trigonometry(y, p, w):
         w[S_SIN_PHI, i] = math.sin(y[1, i])
         w[S_TAN_TAU, i] = math.tan(y[3, i])
         w[S_FRICTION, i] = friction_rate(p, P_TANK, i, y[3, i], y[7, i]) if p[P_HAS_TANK, i] > 0.0 else 0.0
+        w[S_PUMP_FORCE, i] = 0.0
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)
@@ -200,7 +208,7 @@ def _system(p, i, y, w):
     if p[P_HAS_TANK, i] > 0.0:
         t01, t02, t03, t11, t12, t13, t22, t23, t33, g0, g1, g2, g3 = tank_terms(
             p, P_TANK, i, v0, v1, v2, v3, w[S_COS_PHI, i], w[S_SIN_PHI, i], w[S_COS_THETA, i], w[S_SIN_THETA, i],
-            w[S_TAN_TAU, i], w[S_FRICTION, i])
+            w[S_TAN_TAU, i], w[S_FRICTION, i], w[S_PUMP_FORCE, i])
         a01, a02, a20, a03, a11, a12, a13 = t01, a02 + t02, a20 + t02, t03, a11 + t11, t12, t13
         a22, a23, a33 = a22 + t22, t23, t33
         f0, f1, f2, f3 = f0 + g0, f1 + g1, f2 + g2, g3
@@ -268,6 +276,24 @@ def coupled_rhs(t, y, dydt, p):
     _trigonometry(t, y, p, w)
     _polynomial(y, p, w)
     accelerations(y, dydt, p, w)
+
+
+@njit(cache=True, error_model="numpy")
+def controlled_coupled_rhs(t, y, dydt, p):
+    """:func:`coupled_rhs` with an active tank: y and dydt (N_CONTROLLED_STATE, m), the pump's force from
+    the controller's rows (``active_tank.controller_rates``)."""
+    w = np.empty((N_SCRATCH, y.shape[1]))
+    _trigonometry(t, y, p, w)
+    controller_rates(y, dydt, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE)
+    _polynomial(y, p, w)
+    accelerations(y, dydt, p, w)
+
+
+@njit(cache=True, error_model="numpy")
+def controlled_update(t, y, scratch, p):
+    """The integrator's discrete update of a controlled kernel (``active_tank.controller_update``): the
+    controller's samples, its delay queue and the pump's monitors, after every step."""
+    controller_update(t, y, p, P_CONTROLLER, N_STATE)
 
 
 @njit(cache=True)
@@ -348,6 +374,18 @@ def tabulated_coupled_rhs(t, y, dydt, p, table, level_low, inverse_level_step, l
     accelerations(y, dydt, p, w)
 
 
+@njit(cache=True, error_model="numpy")
+def tabulated_controlled_rhs(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
+                             draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step):
+    """:func:`tabulated_coupled_rhs` with an active tank (:func:`controlled_coupled_rhs`)."""
+    w = np.empty((N_SCRATCH, y.shape[1]))
+    _trigonometry(t, y, p, w)
+    controller_rates(y, dydt, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE)
+    tabulated_restoring_into(y, p, w, None, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
+                             draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step)
+    accelerations(y, dydt, p, w)
+
+
 def tabulated_restoring_rhs(tabulated):
     """A right-hand side like :func:`coupled_rhs` with the hull's exact restoring from its section table
     (``tabulated`` a ``shiproll.models.restoring.TabulatedRestoring``; docs/theory.md section 10.3) in
@@ -360,8 +398,9 @@ def tabulated_restoring_rhs(tabulated):
     :func:`tabulated_coupled_rhs`, which numba caches on disk with the rest (the closure's body alone
     is compiled: a fraction of a second, where compiling the restoring into it took seconds). Its
     attributes: ``upright_variational`` (the same for :func:`tabulated_upright_variational`, taken by
-    :func:`variational_form`), ``restoring_and_stiffness(y, p, w, stiffness)`` (the restoring alone) and
-    ``chunk`` (``TABULATED_CHUNK``)."""
+    :func:`variational_form`), ``controlled`` (the same for :func:`tabulated_controlled_rhs`, an active
+    tank), ``restoring_and_stiffness(y, p, w, stiffness)`` (the restoring alone) and ``chunk``
+    (``TABULATED_CHUNK``)."""
     (table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
      density) = tabulated.kernel_arguments()
     upright, upright_low, upright_inverse, upright_step = tabulated.upright_arguments()[:4]
@@ -370,6 +409,12 @@ def tabulated_restoring_rhs(tabulated):
     def rhs(t, y, dydt, p):
         tabulated_coupled_rhs(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
                               draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step)
+
+    @njit(error_model="numpy")
+    def controlled(t, y, dydt, p):
+        tabulated_controlled_rhs(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x,
+                                 weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                                 upright_step)
 
     @njit(error_model="numpy")
     def upright_variational(t, y, dydt, p):
@@ -383,8 +428,9 @@ def tabulated_restoring_rhs(tabulated):
                                  weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
                                  upright_step)
 
-    upright_variational.chunk = rhs.chunk = TABULATED_CHUNK
+    upright_variational.chunk = rhs.chunk = controlled.chunk = TABULATED_CHUNK
     rhs.upright_variational = upright_variational
+    rhs.controlled = controlled
     rhs.restoring_and_stiffness = restoring_and_stiffness
     return rhs
 

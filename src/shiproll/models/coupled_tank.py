@@ -51,6 +51,7 @@ from shiproll.descriptions import GRAVITY
 from shiproll.descriptions._checks import number
 from shiproll.descriptions.tank import UTank
 from shiproll.errors import ShiprollInputError, warn
+from shiproll.models.active_tank import N_CONTROL_PARAMETERS, controller_parameters
 from shiproll.models.tank import tank_coefficients
 
 # Indices of the parameter vector of :func:`tank_parameters` (all SI).
@@ -69,7 +70,8 @@ P_PRESSURE_FORCE = 11  # Delta_p A_r [N]
 P_PUMP_POWER = 12  # E [W]
 P_PUMP_SPEED = 13  # v_p [m/s]
 P_TAU_MAX = 14  # largest |tau| [rad] with the duct full and the fluid below the reservoir top
-N_PARAMETERS = 15
+P_CONTROLLER = 15  # the active tank's pump and controller (``shiproll.models.active_tank``: rows P_CONTROLLER + C_*)
+N_PARAMETERS = P_CONTROLLER + N_CONTROL_PARAMETERS
 
 WATER_KINEMATIC_VISCOSITY = 1.0e-6  # [m^2/s], fresh water near 20 C
 
@@ -89,7 +91,7 @@ def _friction_law(friction_factor) -> tuple[float, float]:
 def tank_parameters(tank: UTank | None, lx: float, lz: float, *, head_loss: float = 0.0, friction_factor=0.0,
                     pump_power: float = 0.0, pressure_difference: float = 0.0, gravity: float = GRAVITY,
                     pump_reference_speed: float = 0.01,
-                    kinematic_viscosity: float = WATER_KINEMATIC_VISCOSITY) -> np.ndarray:
+                    kinematic_viscosity: float = WATER_KINEMATIC_VISCOSITY, controller=None) -> np.ndarray:
     """Plain float64 vector of the tank for :func:`add_tank_terms` (indices ``P_*`` of this module).
 
     Parameters
@@ -117,6 +119,9 @@ def tank_parameters(tank: UTank | None, lx: float, lz: float, *, head_loss: floa
         v_p [m/s] of the pump law; its largest force is E / (2 v_p).
     kinematic_viscosity : float
         nu [m^2/s] of the fluid, for the Reynolds number of a Reynolds-dependent friction factor.
+    controller : shiproll.descriptions.controller.Controller or None
+        The pump in the duct and its law (``shiproll.models.active_tank``), in rows ``P_CONTROLLER`` on;
+        None or a passive one: the pump off.
 
     Returns
     -------
@@ -135,6 +140,7 @@ def tank_parameters(tank: UTank | None, lx: float, lz: float, *, head_loss: floa
     v_p = number(pump_reference_speed, "pump_reference_speed", gt=0)
     nu = number(kinematic_viscosity, "kinematic_viscosity", gt=0)
     if tank is None:
+        p[P_CONTROLLER:] = controller_parameters(controller, {}, 0.0, 0.0)
         return p
     if not isinstance(tank, UTank):
         raise ShiprollInputError(f"tank: expected a UTank or None, received {type(tank).__name__}")
@@ -166,15 +172,18 @@ def tank_parameters(tank: UTank | None, lx: float, lz: float, *, head_loss: floa
     p[P_PUMP_SPEED] = v_p
     z_max = min(hr - hd / 2.0, tank.reservoir_height - hr)
     p[P_TAU_MAX] = math.atan(z_max / b)
+    p[P_CONTROLLER:] = controller_parameters(controller, _linear_coefficients(p), b, area)
     return p
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def tank_terms(p, row, i, v0, v1, v2, v3, c, s, ct, st, t, friction_rate):
+def tank_terms(p, row, i, v0, v1, v2, v3, c, s, ct, st, t, friction_rate, pump_force):
     """The tank's mass entries (upper triangle: 01, 02, 03, 11, 12, 13, 22, 23, 33) and forces (0-3) of
     mass(q) q'' = force(q, q', t), as numbers: the parameters of :func:`tank_parameters` in
     ``p[row + P_*, i]``, the rates v0-v3 of (z, phi, theta, tau), c, s = cos, sin phi; ct, st = cos, sin
-    theta; t = tan tau; ``friction_rate`` = |Z'|^(1 - m) of the wall-shear law (0 without friction).
+    theta; t = tan tau; ``friction_rate`` = |Z'|^(1 - m) of the wall-shear law (0 without friction);
+    ``pump_force`` = A_r Delta_p [N], the force of an active tank's pump along the U on Z
+    (``shiproll.models.active_tank``; 0 for a passive tank, which the compiler then drops).
     Written on numbers so that a caller's loop over points vectorises (no arrays, no libm calls).
 
     Lagrange's equations of the module docstring's T and V (the fluid's minus the frozen fluid's;
@@ -227,7 +236,8 @@ def tank_terms(p, row, i, v0, v1, v2, v3, c, s, ct, st, t, friction_rate):
     # generalised force along the U (on Z), then on tau: damping, air pressure, head loss, wall shear, pump
     speed = p[row + P_PUMP_SPEED, i]
     f_z = (-p[row + P_LINEAR_DAMPING, i] * dZ - p[row + P_PRESSURE_FORCE, i] - p[row + P_HEAD_LOSS, i] * dZ * abs(dZ)
-           - p[row + P_FRICTION, i] * dZ * friction_rate + p[row + P_PUMP_POWER, i] * dZ / (dZ * dZ + speed * speed))
+           - p[row + P_FRICTION, i] * dZ * friction_rate + p[row + P_PUMP_POWER, i] * dZ / (dZ * dZ + speed * speed)
+           + pump_force)
     return (A * m01, A * m02, A * m03, A * m11, A * m12, A * m13, A * m22, A * m23, A * m33,
             -A * (d01 * v1 + d02 * v2 + d03 * v3),
             A * (t_phi - (d01 * v0 + d11 * v1 + d12 * v2 + d13 * v3) - g * ct * Pp),
@@ -261,7 +271,7 @@ def add_tank_terms(p, q, v, mass, force):
         return
     column = p.reshape(p.shape[0], 1)
     terms = tank_terms(column, 0, 0, v[0], v[1], v[2], v[3], math.cos(q[1]), math.sin(q[1]), math.cos(q[2]),
-                       math.sin(q[2]), math.tan(q[3]), friction_rate(column, 0, 0, q[3], v[3]))
+                       math.sin(q[2]), math.tan(q[3]), friction_rate(column, 0, 0, q[3], v[3]), 0.0)
     upper = ((0, 1), (0, 2), (0, 3), (1, 1), (1, 2), (1, 3), (2, 2), (2, 3), (3, 3))
     for n in range(9):
         r, c = upper[n]
@@ -281,7 +291,11 @@ def linear_limit(tank: UTank, lx: float, lz: float) -> dict:
     heave and pitch do not couple to tau linearly (port-starboard symmetry), so ``lx`` does not enter.
     Returns a dict of these five [SI per radian].
     """
-    p = tank_parameters(tank, lx, lz)
+    return _linear_coefficients(tank_parameters(tank, lx, lz))
+
+
+def _linear_coefficients(p) -> dict:
+    """:func:`linear_limit`'s coefficients from a tank's parameter vector."""
     q_t = 2.0 * p[P_A] * p[P_B] ** 2
     coefficients = {"a_tt": p[P_A] * p[P_INERTIA_LENGTH] * p[P_B] ** 2, "c_tt": q_t * p[P_GRAVITY],
                     "a_t4": q_t * p[P_LOWER_ARM], "c_t4": q_t * p[P_GRAVITY], "b_tt": p[P_LINEAR_DAMPING] * p[P_B] ** 2}

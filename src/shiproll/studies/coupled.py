@@ -28,7 +28,9 @@ from shiproll.descriptions.hydrodynamics import RadiationTable
 from shiproll.descriptions.ship import RollShip
 from shiproll.descriptions.waves import BREAKING_STEEPNESS, wave_frequencies_met_at
 from shiproll.errors import ShiprollInputError, warn
+from shiproll.models import active_tank
 from shiproll.models import coupled as kernel
+from shiproll.models.active_tank import initial_controller_states
 from shiproll.models.coupled_tank import tank_parameters
 from shiproll.models.forward_speed import diffraction_at_speed, salvesen_tuck_faltinsen
 from shiproll.models.hydrostatics import hydrostatics
@@ -509,7 +511,89 @@ def initial_states(model: CoupledModel, p: np.ndarray, run=None) -> np.ndarray:
     """The start (N_STATE, n) of every point of ``p``: the roll at the run's initial heel, everything at
     rest; heave and pitch at (``initial_heave``, 0), or with ``start = "balanced"`` at the calm-water
     balance of the model's restoring at that heel (:func:`heeled_balance`, one per point: the
-    polynomial is fitted per wave length)."""
+    polynomial is fitted per wave length). An active tank's (N_CONTROLLED_STATE, n) add its controller's
+    rows: the pump idle until the first sample (``active_tank.initial_controller_states``)."""
+    y0 = _mechanical_start(model, p, run)
+    if not is_active(model):
+        return y0
+    y = np.zeros((kernel.N_CONTROLLED_STATE, p.shape[1]))
+    y[:kernel.N_STATE] = y0
+    initial_controller_states(p, kernel.P_CONTROLLER, kernel.N_STATE, y)
+    return y
+
+
+def is_active(model: CoupledModel) -> bool:
+    """Whether the model's tank has a pump that a controller drives."""
+    return model.tank is not None and model.tank.active
+
+
+def kernels(model: CoupledModel):
+    """(rhs, update) of the model's time-domain runs: the passive right-hand side and no update, or an
+    active tank's right-hand side (the controller's rows after the mechanical ones) and its discrete
+    update after every step (the controller's samples and the pump's monitors)."""
+    rhs = right_hand_sides(model)[0]
+    if not is_active(model):
+        return rhs, None
+    return getattr(rhs, "controlled", kernel.controlled_coupled_rhs), kernel.controlled_update
+
+
+# the pump's numbers of a run over its record window (``pump_records``): name -> (units, long name)
+PUMP_VARIABLES = {
+    "pump_pressure_max": ("Pa", "largest pump pressure |dp| over the record window"),
+    "pump_flow_max": ("m3 s-1", "largest flow |Q| through the pump over the record window"),
+    "pump_power_max": ("W", "largest pump power |dp Q| over the record window"),
+    "pump_energy_per_hour": ("kW h", "energy the pump draws per hour of the record window (no credit for braking)"),
+    "pump_saturated_fraction": ("1", "share of the record window's steps at which a pump limit cut the pressure"),
+}
+
+
+def pump_records(result: batch.BatchResult, omega, steps_per_period: int) -> dict:
+    """The pump's numbers (PUMP_VARIABLES, arrays (n,)) from the records of an active tank's run: the
+    monitors' extremes over the record window, and the energy and saturated steps gained over it (their
+    rows only grow) per hour and per step."""
+    s0 = kernel.N_STATE
+
+    def largest(row):
+        return np.maximum(np.abs(result.maxima[s0 + row]), np.abs(result.minima[s0 + row]))
+
+    def gained(row):
+        return result.maxima[s0 + row] - result.minima[s0 + row]
+
+    steps = gained(active_tank.X_STEPS)
+    seconds = steps * 2 * math.pi / (np.asarray(omega, float) * steps_per_period)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        per_hour = np.where(steps > 0, gained(active_tank.X_ENERGY) / seconds * 3600.0 / 3.6e6, np.nan)
+        saturated = np.where(steps > 0, gained(active_tank.X_SATURATED) / steps, np.nan)
+    return {"pump_pressure_max": largest(active_tank.X_PRESSURE), "pump_flow_max": largest(active_tank.X_FLOW),
+            "pump_power_max": largest(active_tank.X_POWER), "pump_energy_per_hour": per_hour,
+            "pump_saturated_fraction": saturated}
+
+
+def controller_attrs(model: CoupledModel) -> dict:
+    """A result's attributes of the tank's controller: its law and settings (JSON), or law "none"."""
+    if not is_active(model):
+        return {"controller": "passive" if model.tank is not None else "none"}
+    return {"controller": model.tank.controller.law, "controller_settings": json.dumps(model.tank.controller.as_dict())}
+
+
+def prepare_sampling(model: CoupledModel, p: np.ndarray, steps_per_period: int) -> dict:
+    """Set an active tank's samples in whole steps of each point's step 2 pi / (w_e steps_per_period), a
+    divisor of the steps per period (``active_tank.set_sampling``); returns the attributes that say what
+    sample interval was run, with a warning where it is far from the controller's."""
+    if not is_active(model):
+        return {}
+    dt = 2 * math.pi / (p[kernel.P_OMEGA] * steps_per_period)
+    run = active_tank.set_sampling(p, kernel.P_CONTROLLER, dt, steps_per_period)
+    asked = model.tank.controller.sample_interval
+    if run.max() > 1.5 * asked or run.min() < asked / 1.5:
+        warn(f"{model.tank.controller.source}: sample_interval: {asked:g} s asked, {run.min():.3g} to {run.max():.3g} s "
+             f"run (whole steps of T_e / {steps_per_period} that repeat with the encounter period): set "
+             "steps_per_period so that T_e / steps_per_period is a fraction of it")
+    return {"controller_sample_interval_min": float(run.min()), "controller_sample_interval_max": float(run.max())}
+
+
+def _mechanical_start(model: CoupledModel, p: np.ndarray, run=None) -> np.ndarray:
+    """The mechanical rows of :func:`initial_states`."""
     run = run if run is not None else DEFAULT_RUN
     y0 = np.zeros((kernel.N_STATE, p.shape[1]))
     y0[1] = run.initial_heel
@@ -652,13 +736,15 @@ def stability_map(model: CoupledModel, ratios, amplitudes, froude_number: float,
     if heel == 0:
         raise ShiprollInputError("initial_heel_deg: a map needs a nonzero roll disturbance (upright stays upright), "
                                  "received 0")
+    sampling = prepare_sampling(model, p, steps)
     y0 = initial_states(model, p, run)
     capsize = _capsize_angles(model, p.shape[1])
     early = early_termination and integrator != "scipy"
     if integrator == "scipy":
         run_block = partial(batch.integrate_reference, _reference_rhs(model))
     else:
-        run_block = partial(batch.integrate_batch, right_hand_sides(model)[0])
+        rhs, update = kernels(model)
+        run_block = partial(batch.integrate_batch, rhs, update=update)
     result = in_blocks(run_block, y0, p, progress, steps_per_period=steps, periods=periods, record_periods=record,
                        angle_index=1, capsize_angle=capsize, early_stop=died_out if early else None)
     state = classify(result, math.isfinite(model.capsize_angle))
@@ -691,7 +777,10 @@ def stability_map(model: CoupledModel, ratios, amplitudes, froude_number: float,
                                 {"long_name": "encounter periods integrated (fewer: stopped early, died out or "
                                               "capsized, or failed)", "units": "1"}),
          **{name: (("wave_amplitude", "frequency_ratio"), flag.reshape(shape).astype(np.int8), {"long_name": text, "units": "1"})
-            for name, (flag, text) in validity_flags(model, np.maximum(np.abs(result.maxima), np.abs(result.minima))).items()}},
+            for name, (flag, text) in validity_flags(model, np.maximum(np.abs(result.maxima), np.abs(result.minima))).items()},
+         **({name: (("wave_amplitude", "frequency_ratio"), values.reshape(shape),
+                    {"long_name": PUMP_VARIABLES[name][1], "units": PUMP_VARIABLES[name][0]})
+             for name, values in pump_records(result, p[kernel.P_OMEGA], steps).items()} if is_active(model) else {})},
         coords={"frequency_ratio": coordinate(ratios, "frequency_ratio", "encounter frequency / roll natural frequency", "1"),
                 "wave_amplitude": coordinate(amplitudes, "wave_amplitude", "wave amplitude", "m")},
         attrs=provenance("stability_map", _inputs(model, froude_number, heading),
@@ -703,6 +792,7 @@ def stability_map(model: CoupledModel, ratios, amplitudes, froude_number: float,
     )
     ds.attrs["integrated_fraction"] = float(result.steps.sum() / (result.steps.size * steps * periods))
     ds.attrs.update(roll_damping_attrs(model, froude_number))
+    ds.attrs.update({**controller_attrs(model), **sampling})
     return _summarise(ds)
 
 
@@ -1027,15 +1117,17 @@ def simulate(model: CoupledModel, frequency_ratio: float, amplitude: float, frou
         periods = max(int(math.ceil(duration * we / (2 * math.pi))), 2 * record)
     store = max(steps // SAMPLES_PER_ENCOUNTER_PERIOD, 1)
     capsize = _capsize_angles(model, 1)
+    sampling = prepare_sampling(model, p, steps)
     y0 = initial_states(model, p, run)
     if integrator == "scipy":
         result = batch.integrate_reference(_reference_rhs(model), y0, p, p[kernel.P_OMEGA], steps_per_period=steps,
                                            periods=periods, record_periods=record, angle_index=1, capsize_angle=capsize,
                                            store_every=store)
     else:
-        result = batch.integrate_batch(right_hand_sides(model)[0], y0, p, p[kernel.P_OMEGA], steps_per_period=steps,
-                                       periods=periods, record_periods=record, angle_index=1, capsize_angle=capsize,
-                                       store_every=store)
+        rhs, update = kernels(model)
+        result = batch.integrate_batch(rhs, y0, p, p[kernel.P_OMEGA], steps_per_period=steps, periods=periods,
+                                       record_periods=record, angle_index=1, capsize_angle=capsize, store_every=store,
+                                       update=update)
     state = int(classify(result, math.isfinite(model.capsize_angle))[0])
     time = result.sample_times[:, 0]
     samples = result.samples[:, :, 0]
@@ -1050,6 +1142,9 @@ def simulate(model: CoupledModel, frequency_ratio: float, amplitude: float, frou
             for row, (name, (units, text)) in enumerate(series.items())}
     data["wave_elevation"] = ("time", amplitude * np.cos(p[kernel.P_DIRECTION, 0] * we * time + p[kernel.P_PHASE, 0]),
                               {"long_name": "wave elevation at G", "units": "m"})
+    if is_active(model):
+        for name, (row, units, text) in PUMP_SERIES.items():
+            data[name] = ("time", samples[:, kernel.N_STATE + row], {"long_name": text, "units": units})
     ds = xr.Dataset(data, coords={"time": coordinate(time, "time", "time", "s")},
                     attrs=provenance("coupled_simulation", {**_inputs(model, froude_number, heading),
                                                             "frequency_ratio": frequency_ratio, "wave_amplitude": amplitude},
@@ -1064,5 +1159,18 @@ def simulate(model: CoupledModel, frequency_ratio: float, amplitude: float, frou
         "event_time": float(result.event_time[0]), "capsize_angle_deg": math.degrees(model.capsize_angle),
         "natural_frequency": model.natural_frequency, **roll_damping_attrs(model, froude_number),
         **{name: int(flag[0]) for name, (flag, _) in validity_flags(model, np.nanmax(np.abs(samples), axis=0)[:, None]).items()},
+        **controller_attrs(model), **sampling,
     })
+    if is_active(model):
+        ds.attrs.update({name: float(values[0]) for name, values in pump_records(result, [we], steps).items()})
+        ds.attrs["pump_energy"] = float(result.final[kernel.N_STATE + active_tank.X_ENERGY, 0])
     return ds
+
+
+# an active tank's time series of a single run: name -> (controller row, units, long name)
+PUMP_SERIES = {
+    "pump_pressure": (active_tank.X_PRESSURE, "Pa", "pump pressure, starboard to port across the duct"),
+    "pump_flow": (active_tank.X_FLOW, "m3 s-1", "flow through the pump, to port"),
+    "pump_power": (active_tank.X_POWER, "W", "pump power on the fluid (negative: braking)"),
+    "pump_energy": (active_tank.X_ENERGY, "J", "energy the pump has drawn (no credit for braking)"),
+}
