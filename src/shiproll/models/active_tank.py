@@ -83,7 +83,10 @@ X_SATURATED = X_POWER + 1  # steps at which a limit cut the pump's pressure
 X_STEPS = X_SATURATED + 1  # steps taken
 X_ENERGY = X_STEPS + 1  # energy drawn, int max(P, 0) dt [J] (no credit for braking)
 X_WORK = X_ENERGY + 1  # work done on the fluid, int P dt [J]
-N_CONTROLLER_STATES = X_WORK + 1
+X_PEAK_PRESSURE = X_WORK + 1  # the largest |Delta_p|, |Q|, |P| since the start (the transient too)
+X_PEAK_FLOW = X_PEAK_PRESSURE + 1
+X_PEAK_POWER = X_PEAK_FLOW + 1
+N_CONTROLLER_STATES = X_PEAK_POWER + 1
 # the rows a step moves continuously (the others are set by the update, their rates zero)
 CONTINUOUS_ROWS = (X_ACTUATOR, X_ENERGY, X_WORK)
 # the dynamic rows of the closed loop's variational equation (docs/theory.md 15.4)
@@ -220,6 +223,9 @@ def controller_update(t, y, p, row, s0):
             y[s0 + X_ACTUATOR, i] = y[s0 + X_APPLIED, i]
         u, flow, asked = pump_state(p, row, s0, i, y)
         y[s0 + X_PRESSURE, i], y[s0 + X_FLOW, i], y[s0 + X_POWER, i] = u, flow, u * flow
+        y[s0 + X_PEAK_PRESSURE, i] = max(y[s0 + X_PEAK_PRESSURE, i], abs(u))
+        y[s0 + X_PEAK_FLOW, i] = max(y[s0 + X_PEAK_FLOW, i], abs(flow))
+        y[s0 + X_PEAK_POWER, i] = max(y[s0 + X_PEAK_POWER, i], abs(u * flow))
         if abs(asked - u) > 1e-9 * p[row + C_MAX_PRESSURE, i]:
             y[s0 + X_SATURATED, i] += 1.0
 

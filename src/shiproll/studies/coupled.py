@@ -544,6 +544,8 @@ PUMP_VARIABLES = {
     "pump_power_max": ("W", "largest pump power |dp Q| over the record window"),
     "pump_energy_per_hour": ("kW h", "energy the pump draws per hour of the record window (no credit for braking)"),
     "pump_saturated_fraction": ("1", "share of the record window's steps at which a pump limit cut the pressure"),
+    "pump_power_peak": ("W", "largest pump power |dp Q| of the whole run, its start from the initial heel too"),
+    "pump_pressure_peak": ("Pa", "largest pump pressure |dp| of the whole run, its start from the initial heel too"),
 }
 
 
@@ -566,7 +568,8 @@ def pump_records(result: batch.BatchResult, omega, steps_per_period: int) -> dic
         saturated = np.where(steps > 0, gained(active_tank.X_SATURATED) / steps, np.nan)
     return {"pump_pressure_max": largest(active_tank.X_PRESSURE), "pump_flow_max": largest(active_tank.X_FLOW),
             "pump_power_max": largest(active_tank.X_POWER), "pump_energy_per_hour": per_hour,
-            "pump_saturated_fraction": saturated}
+            "pump_saturated_fraction": saturated, "pump_power_peak": result.final[s0 + active_tank.X_PEAK_POWER],
+            "pump_pressure_peak": result.final[s0 + active_tank.X_PEAK_PRESSURE]}
 
 
 def controller_attrs(model: CoupledModel) -> dict:
