@@ -15,8 +15,8 @@ chain (docs/theory.md section 15). Read from a model file's ``[controller]`` tab
     damping_gain = 1.0e6        # lyapunov: k [N m s/rad], the roll damping the law asks of the tank
     parametric_bound = 0.0      # lyapunov: the largest roll-stiffness variation it is to dominate [N m/rad]
     boundary_layer = 0.02       # lyapunov: [rad/s] of tanh(phi' / eps) in place of sgn(phi')
-    tracking_frequency = 2.5    # lyapunov: [rad/s] of the tank level's tracking of its desired level
-    tracking_damping = 1.0      # lyapunov: [-] the same
+    tracking_frequency = 1.5    # lyapunov: [rad/s] of the tank level's tracking of its desired level
+    tracking_damping = 0.7      # lyapunov: [-] the same
     tuning_ratio = 1.0          # tuning: the tank's natural frequency over the measured roll frequency
     smoothing = 0.5             # tuning: weight of each new half-period's frequency in the estimate
     dead_band_deg = 0.5         # tuning: a roll swing below this is not measured
@@ -37,8 +37,8 @@ MAX_DELAY_SAMPLES = 4
 GAINS = {
     "passive": {},
     "roll-rate": {"gain": 2.0, "level_gain": 5.0e4, "level_rate_gain": 3.0e4},
-    "lyapunov": {"damping_gain": 1.0e6, "parametric_bound": 0.0, "boundary_layer": 0.02, "tracking_frequency": 2.5,
-                 "tracking_damping": 1.0},
+    "lyapunov": {"damping_gain": 1.0e6, "parametric_bound": 0.0, "boundary_layer": 0.02, "tracking_frequency": 1.5,
+                 "tracking_damping": 0.7},
     "tuning": {"tuning_ratio": 1.0, "smoothing": 0.5, "dead_band_deg": 0.5},
 }
 PUMP_DEFAULTS = {"max_pressure": 2.0e4, "max_flow": 1.0, "max_power": 1.0e4, "lag": 0.1, "sample_interval": 0.1,

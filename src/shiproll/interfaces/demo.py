@@ -148,10 +148,12 @@ def _demo_here(out: Path, quick: bool, progress, beside) -> list[tuple[Path, str
     design = _design_part(out, keep, progress)
     with stage("irregular seas (a small run)") as cb:
         irregular, irregular_summary = _irregular_part(out, keep, models, cb)
-    keep(write_report(report, out / "report.html", design, irregular=irregular),
+    with stage("active tanks: each law against the passive tank") as cb:
+        active, active_summary = _active_part(out, keep, models, cb)
+    keep(write_report(report, out / "report.html", design, irregular=irregular, active=active),
          "the report of the coupled model file: ship and hull data, GZ on the wave, Mathieu chart, maps with and without "
-         "the tank, the tank's response, a small tank design search, a small irregular-sea run (one self-contained "
-         "HTML file)")
+         "the tank, the tank's response, a small tank design search, a small irregular-sea run, the active tanks' "
+         "comparison (one self-contained HTML file)")
 
     with stage("beam-sea response and IMO checks (in the second process)") as cb:
         cb(0, 1)
@@ -182,6 +184,7 @@ def _demo_here(out: Path, quick: bool, progress, beside) -> list[tuple[Path, str
     summary["hull"]["angle_of_vanishing_stability"] = curves[0].attrs["angle_of_vanishing_stability"]
     summary["coupled_model"] = coupled
     summary["irregular_seas"] = irregular_summary
+    summary["active_tanks"] = active_summary
     found = design_summary(design)
     summary["design_search"] = {k: found[k] for k in ("objective", "best", "no_tank_objective", "objective_change",
                                                       "objective_reduction", "per_speed", "maps_computed")}
@@ -261,6 +264,31 @@ def _irregular_part(out: Path, keep, models: dict, progress) -> tuple:
                "threshold_deg": float(ds["threshold"][0]),
                **{f"exceedance_probability_{t}": float(first.sel(tank=t)) for t in ds["tank"].values},
                **{f"roll_max_deg_{t}": float(ds["roll_max"].sel(tank=t).max()) for t in ds["tank"].values}}
+    return ds, summary
+
+
+# The demo's comparison of active tanks: the default ship at Fn 0.3 in head seas on a small grid reaching past
+# the wave height where its passive tank stops parametric roll (A_w 1.2 m); the report's --active runs the
+# maps' grid
+DEMO_ACTIVE = {"froude_number": 0.3, "frequency_ratio": (1.8, 2.8, 6), "wave_amplitude": (0.2, 1.2, 5)}
+
+
+def _active_part(out: Path, keep, models: dict, progress) -> tuple:
+    """The comparison above: its Dataset (for the report) and summary."""
+    from shiproll.studies.active_comparison import controller_comparison, tank_variants
+
+    d = DEMO_ACTIVE
+    ds = controller_comparison(tank_variants(models["with_tank"], models["without_tank"]),
+                               np.linspace(*d["frequency_ratio"]), np.linspace(*d["wave_amplitude"]),
+                               d["froude_number"], math.pi, progress=progress)
+    keep(figures.controller_comparison(ds, out / "active_tanks.png"),
+         f"no tank, the passive tank and each pump law on one grid at Fn {d['froude_number']:g}, with the pump's energy")
+    keep(write_netcdf(ds, out / "active_tanks.nc"), "the active tanks' comparison as NetCDF")
+    summary = {str(name): {"unstable_area": float(ds["unstable_area"].sel(tank=name)),
+                           "peak_pump_power": float(ds["peak_pump_power"].sel(tank=name)),
+                           "mean_pump_energy_per_hour": float(ds["mean_pump_energy_per_hour"].sel(tank=name))}
+               for name in ds["tank"].values}
+    summary["verdict"] = ds.attrs["verdict"]
     return ds, summary
 
 

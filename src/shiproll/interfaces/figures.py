@@ -1821,3 +1821,53 @@ def _hatch_cells(ax, x, y, mask):
 def irregular_map(ds, path, threshold: int = 0):
     """Write :func:`irregular_map_figure` of ``ds`` to ``path`` (PNG); returns the path."""
     return _save(irregular_map_figure(ds, threshold), path)
+
+
+_TANK_STYLES = {"none": ("k", "-"), "passive": ("tab:blue", "--"), "roll-rate": ("tab:orange", "-"),
+                "lyapunov": ("tab:green", "-"), "tuning": ("tab:purple", "-.")}
+
+
+def controller_comparison_figure(ds):
+    """No tank, the passive tank and each active law on one grid (``shiproll.studies.active_comparison``):
+    left, the outline of each variant's unstable and capsized cells over (w_e/w4, A_w); right, each variant's
+    unstable area and the energy its pump draws per hour (mean over the cells) and its largest power."""
+    inputs = _inputs(ds)
+    fig, (ax, bars) = _new((11.5, 5.0), 1, 2, gridspec_kw={"width_ratios": [1.6, 1.0]})
+    handles = []
+    names = [str(name) for name in ds["tank"].values]
+    for name in names:
+        colour, style = _TANK_STYLES.get(name, ("0.4", ":"))
+        one = ds.sel(tank=name)
+        drawn = _draw_outlines(ax, one, one["state"].values, colour, 1.8, style)
+        area = float(one["unstable_area"])
+        handles.append(Line2D([], [], color=colour, ls=style, lw=1.8,
+                              label=f"{name}: unstable area {area:.3g}" + ("" if drawn else " (no unstable cell)")))
+    _map_axes(ax)
+    ratios, amplitudes = ds["frequency_ratio"].values, ds["wave_amplitude"].values
+    for axis_set, values in ((ax.set_xlim, ratios), (ax.set_ylim, amplitudes)):  # the whole grid, not the outlines
+        half = (values[-1] - values[0]) / (2 * (values.size - 1)) if values.size > 1 else 0.5
+        axis_set(values[0] - half, values[-1] + half)
+    ax.legend(handles=handles, fontsize=7.5, loc="upper left")
+    ax.set_title(_wrap(f"Unstable and capsized cells, Fn {inputs.get('froude_number', math.nan):.2f}, head seas, "
+                       "one tank for every variant (equal fluid mass)", 70), fontsize=8.5)
+    x = np.arange(len(names))
+    bars.bar(x - 0.2, ds["unstable_area"].values, 0.4, color="0.6", label="unstable area [w_e/w4 x m]")
+    energy = bars.twinx()
+    energy.bar(x + 0.2, np.nan_to_num(ds["mean_pump_energy_per_hour"].values), 0.4, color="tab:green",
+               label="pump energy per hour, mean over the cells [kWh]")
+    for i, power in enumerate(ds["peak_pump_power"].values):
+        if np.isfinite(power):
+            energy.annotate(f"{power / 1e3:.2g} kW peak", (x[i] + 0.2, 0), xytext=(0, 3), textcoords="offset points",
+                            ha="center", fontsize=7, rotation=90)
+    bars.set_xticks(x, names, rotation=20, fontsize=8)
+    bars.set_ylabel("unstable area [w_e/w4 x m]")
+    energy.set_ylabel("pump energy per hour [kWh]")
+    bars.set_title("What each variant leaves unstable, and what its pump costs", fontsize=8.5)
+    lines = bars.get_legend_handles_labels()[0] + energy.get_legend_handles_labels()[0]
+    bars.legend(handles=lines, fontsize=7, loc="upper right")
+    return fig
+
+
+def controller_comparison(ds, path):
+    """Write :func:`controller_comparison_figure` of ``ds`` to ``path`` (PNG); returns the path."""
+    return _save(controller_comparison_figure(ds), path)

@@ -40,6 +40,7 @@ SECTIONS = (
     ("tank", "The tank's response and the roll reduction"),
     ("design", "Tank design search"),
     ("irregular", "Large roll in irregular seas"),
+    ("active", "Active tanks: the pump's laws against the passive tank"),
 )
 DIMENSIONLESS = "-"
 AREA = "w_e / w4 × m"  # an unstable area counts cells in (w_e / w4, A_w [m])
@@ -678,7 +679,42 @@ def _irregular_section(ds, figure) -> str:
     return intro + _html_table(header, rows) + shown
 
 
-def render_report(study, design=None, title: str | None = None, irregular=None) -> str:
+def _active_section(ds, figure) -> str:
+    if ds is None:
+        return ("<p>Active tanks were not compared for this report (no tank, the passive tank and the same tank with "
+                "a pump driven by each law on one grid: <code>shiproll report ... --active</code>).</p>")
+    settings = json.loads(ds.attrs["solver_settings"])
+    controllers = json.loads(settings["controllers"])
+    first = next(iter(controllers.values()), {})
+    intro = _p(
+        f"The same tank for every variant (equal fluid mass: the pump adds no fluid) with a pump in its duct "
+        f"(docs/theory.md section 15): at most {first.get('max_pressure', math.nan) / 1e3:g} kPa, "
+        f"{first.get('max_flow', math.nan):g} m³/s and {first.get('max_power', math.nan) / 1e3:g} kW, a lag of "
+        f"{first.get('lag', math.nan):g} s, the controller sampled every {first.get('sample_interval', math.nan):g} s "
+        f"(whole steps of the map's) and its command applied {first.get('delay_samples', 0)} sample(s) later; it "
+        "measures the roll angle and rate and the tank level and its rate, never the wave. The laws: roll-rate "
+        "feedback (the level driven towards g φ̇, eq. 15.3), a Lyapunov law for parametric roll (eqs. 15.5-15.6) and a "
+        "tuning law (the tank kept at the measured roll frequency, eq. 15.7). Time-domain maps as in section 4. "
+        "The pump's cost: its largest power over the record windows (steady) and over the whole runs (from the "
+        "initial heel), the energy drawn per hour of the record window (no credit for braking), the share of steps "
+        "at a limit.")
+    header = ["tank", "unstable area", "unstable cells", "steady power [kW]", "peak power [kW]",
+              "peak pressure [kPa]", "energy per hour [kWh]", "at a limit"]
+    rows = []
+    for name in ds["tank"].values:
+        d = ds.sel(tank=name)
+        rows.append([str(name), format_value(float(d["unstable_area"])), _percent(float(d["unstable_fraction"])),
+                     _cell(float(d["largest_pump_power"]), 1e-3), _cell(float(d["peak_pump_power"]), 1e-3),
+                     _cell(float(d["largest_pump_pressure"]), 1e-3), _cell(float(d["mean_pump_energy_per_hour"])),
+                     _percent(float(d["largest_saturated_fraction"]))])
+    shown = figure(figures.controller_comparison_figure(ds),
+                   "Left: the unstable and capsized cells of each variant; right: the unstable area each leaves and "
+                   "the energy its pump draws per hour (the peak power marked).", "active tank comparison")
+    return intro + _html_table(header, rows) + _p(f"<p>Where the active tank beats the passive one and where it does "
+                                                   f"not: {_e(ds.attrs['verdict'])}.</p>") + shown
+
+
+def render_report(study, design=None, title: str | None = None, irregular=None, active=None) -> str:
     """The report as one self-contained HTML page.
 
     Parameters
@@ -697,6 +733,9 @@ def render_report(study, design=None, title: str | None = None, irregular=None) 
     irregular : xarray.Dataset or None
         The result of ``shiproll.studies.irregular.irregular_study`` for section 7; None: the section says
         it was not run.
+    active : xarray.Dataset or None
+        The result of ``shiproll.studies.active_comparison.controller_comparison`` for section 8; None: the
+        section says it was not run.
 
     Returns
     -------
@@ -709,10 +748,10 @@ def render_report(study, design=None, title: str | None = None, irregular=None) 
     bodies = {"ship": _ship_section(study), "hydrostatics": _hydrostatics_section(study, figure),
               "mathieu": _mathieu_section(study, figure), "maps": _maps_section(study, figure),
               "tank": _tank_section(study, figure), "design": _design_section(design, figure, study.maps),
-              "irregular": _irregular_section(irregular, figure)}
+              "irregular": _irregular_section(irregular, figure), "active": _active_section(active, figure)}
     # a section with nothing to show says so in the contents already
     empty = {"design": "not run" if design is None else "", "tank": "no tank" if study.tank is None else "",
-             "irregular": "not run" if irregular is None else ""}
+             "irregular": "not run" if irregular is None else "", "active": "not run" if active is None else ""}
     contents = "".join(f"<li><a href=\"#{key}\">{_e(text)}</a>" + (f" ({empty[key]})" if empty.get(key) else "") + "</li>"
                        for key, text in SECTIONS)
     sections = "".join(_section(key, i, bodies[key]) for i, (key, _) in enumerate(SECTIONS, 1))
@@ -727,17 +766,17 @@ def render_report(study, design=None, title: str | None = None, irregular=None) 
             f"<nav><h2>Contents</h2><ol>{contents}</ol></nav>{sections}</body></html>\n")
 
 
-def write_report(study, path, design=None, title: str | None = None, irregular=None) -> Path:
+def write_report(study, path, design=None, title: str | None = None, irregular=None, active=None) -> Path:
     """Write :func:`render_report` to ``path`` (UTF-8); returns the path."""
     path = Path(path)
     try:
-        path.write_text(render_report(study, design, title, irregular), encoding="utf-8")
+        path.write_text(render_report(study, design, title, irregular, active), encoding="utf-8")
     except OSError as exc:
         raise ShiprollInputError(f"--out: cannot write {str(path)!r}: {exc.strerror or exc}") from None
     return path
 
 
-def report_summary(study, design=None, irregular=None) -> dict:
+def report_summary(study, design=None, irregular=None, active=None) -> dict:
     """The report's headline numbers (for ``--json``), from the same Datasets."""
     summary = {"ship": study.ship.attrs["name"], "gm": float(study.ship["gm"]),
                "displacement": float(study.ship["displacement"]),
@@ -759,6 +798,11 @@ def report_summary(study, design=None, irregular=None) -> dict:
         for tank in irregular["tank"].values:
             summary[f"irregular_largest_exceedance_probability_{tank}"] = float(first.sel(tank=tank).max())
         summary["irregular_threshold_deg"] = float(irregular["threshold"][0])
+    if active is not None:
+        for name in active["tank"].values:
+            summary[f"active_unstable_area_{name}"] = float(active["unstable_area"].sel(tank=name))
+            summary[f"active_pump_energy_per_hour_{name}"] = float(active["mean_pump_energy_per_hour"].sel(tank=name))
+        summary["active_verdict"] = active.attrs["verdict"]
     return summary
 
 

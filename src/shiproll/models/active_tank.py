@@ -143,28 +143,30 @@ def pump_pressure(asked, flow, max_pressure, max_flow, max_power):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def pump_state(p, row, s0, i, y):
-    """(delivered pressure [Pa], flow [m^3/s], the pressure asked [Pa]) of point i in the state y."""
-    t = math.tan(y[3, i])
-    flow = p[row + C_AREA, i] * p[row + C_LEVER, i] * (1.0 + t * t) * y[7, i]  # A_r Z'
+def pump_state(p, row, s0, i, y, tan_tau):
+    """(delivered pressure [Pa], flow [m^3/s], the pressure asked [Pa]) of point i in the state y, with
+    ``tan_tau`` = tan(tau) of its state."""
+    flow = p[row + C_AREA, i] * p[row + C_LEVER, i] * (1.0 + tan_tau * tan_tau) * y[7, i]  # A_r Z'
     asked = y[s0 + X_ACTUATOR, i] if p[row + C_LAG, i] > 0.0 else y[s0 + X_APPLIED, i]
     u = pump_pressure(asked, flow, p[row + C_MAX_PRESSURE, i], p[row + C_MAX_FLOW, i], p[row + C_MAX_POWER, i])
     return u, flow, asked
 
 
 @njit(cache=True, error_model="numpy")
-def controller_rates(y, dydt, p, row, s0, w, pump_row):
+def controller_rates(y, dydt, p, row, s0, w, pump_row, tan_row):
     """The controller's part of y' for every point: the pump's force on Z (A_r Delta_p) into the scratch
     row ``pump_row`` of ``w``, read by the tank's generalised force, and the rates of the controller's rows
-    (the lag, the energy drawn and the work; the others held between updates). A point without a
-    controller (C_LAW 0) gets no force and zero rates."""
-    for i in range(y.shape[1]):
-        for r in range(N_CONTROLLER_STATES):
+    (the lag, the energy drawn and the work; the others held between updates). ``w[tan_row]`` holds tan(tau)
+    of every point. A point without a controller (C_LAW 0) gets no force and zero rates."""
+    m = y.shape[1]
+    for r in range(N_CONTROLLER_STATES):  # rows outer: the stores vectorise
+        for i in range(m):
             dydt[s0 + r, i] = 0.0
+    for i in range(m):
         if p[row + C_LAW, i] == 0.0:
             w[pump_row, i] = 0.0
             continue
-        u, flow, asked = pump_state(p, row, s0, i, y)
+        u, flow, asked = pump_state(p, row, s0, i, y, w[tan_row, i])
         w[pump_row, i] = u * p[row + C_AREA, i]
         lag = p[row + C_LAG, i]
         if lag > 0.0:
@@ -221,7 +223,7 @@ def controller_update(t, y, p, row, s0):
                 y[s0 + X_QUEUE, i] = u
         if p[row + C_LAG, i] == 0.0:
             y[s0 + X_ACTUATOR, i] = y[s0 + X_APPLIED, i]
-        u, flow, asked = pump_state(p, row, s0, i, y)
+        u, flow, asked = pump_state(p, row, s0, i, y, math.tan(y[3, i]))
         y[s0 + X_PRESSURE, i], y[s0 + X_FLOW, i], y[s0 + X_POWER, i] = u, flow, u * flow
         y[s0 + X_PEAK_PRESSURE, i] = max(y[s0 + X_PEAK_PRESSURE, i], abs(u))
         y[s0 + X_PEAK_FLOW, i] = max(y[s0 + X_PEAK_FLOW, i], abs(flow))

@@ -284,7 +284,7 @@ def controlled_coupled_rhs(t, y, dydt, p):
     the controller's rows (``active_tank.controller_rates``)."""
     w = np.empty((N_SCRATCH, y.shape[1]))
     _trigonometry(t, y, p, w)
-    controller_rates(y, dydt, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE)
+    controller_rates(y, dydt, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE, S_TAN_TAU)
     _polynomial(y, p, w)
     accelerations(y, dydt, p, w)
 
@@ -380,7 +380,7 @@ def tabulated_controlled_rhs(t, y, dydt, p, table, level_low, inverse_level_step
     """:func:`tabulated_coupled_rhs` with an active tank (:func:`controlled_coupled_rhs`)."""
     w = np.empty((N_SCRATCH, y.shape[1]))
     _trigonometry(t, y, p, w)
-    controller_rates(y, dydt, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE)
+    controller_rates(y, dydt, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE, S_TAN_TAU)
     tabulated_restoring_into(y, p, w, None, table, level_low, inverse_level_step, level_step, heel_step, x, weights,
                              draft, centre, weight, density, upright, upright_low, upright_inverse, upright_step)
     accelerations(y, dydt, p, w)

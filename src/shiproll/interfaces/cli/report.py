@@ -12,7 +12,8 @@ from shiproll.interfaces.cli.coupled import _axis, _model, _resolved, config_arg
 SUMMARY_UNITS = {"gm": "m", "displacement": "kg", "mathieu_frequency_ratio": "1", "mathieu_gm_ratio": "1",
                  "unstable_area_": "m", "peak_roll_reduction": "%", "roll_reduction_at_w4": "%",
                  "design_best_objective": "m", "design_no_tank_objective": "m",
-                 "irregular_largest_exceedance_probability_": "1", "irregular_threshold_deg": "deg"}
+                 "irregular_largest_exceedance_probability_": "1", "irregular_threshold_deg": "deg",
+                 "active_unstable_area_": "m", "active_pump_energy_per_hour_": "kW h"}
 
 
 @cli.command("report")
@@ -32,17 +33,22 @@ SUMMARY_UNITS = {"gm": "m", "displacement": "kg", "mathieu_frequency_ratio": "1"
                    "probability of large roll within 3 h in the report (minutes; 'shiproll irregular-map' for more).")
 @click.option("--irregular-realizations", type=int, default=20, show_default=True, metavar="N",
               help="Realizations per condition of --irregular (records of 600 s).")
+@click.option("--active", is_flag=True,
+              help="Also compare, on the maps' grid (time domain, the file's Froude number), no tank, the passive tank and "
+                   "the same tank with a pump driven by each law (roll-rate, lyapunov, tuning; the pump and gains of the "
+                   "file's [controller], else the defaults), with the pump's power and energy (minutes).")
 @out_option((".html",), "the report")
 @json_option
 def report_command(config, preset, frequency_ratio, wave_amplitude, method, design_config, irregular,
-                   irregular_realizations, out, as_json):
+                   irregular_realizations, active, out, as_json):
     """One self-contained HTML report (figures embedded, no network needed to open it) of a coupled
     model file with a hull: the ship and hull data and where they come from, the calm-water
     hydrostatics and GZ on the wave of the file's operating point (crest and trough amidships), the
     Mathieu chart of the loading with its operating point, limits-of-stability maps with and without
     the tank, the tank's response and the roll reduction, a section for the tank design search
-    (run with --design DESIGN.toml, a config as for 'shiproll design') and one for irregular seas
-    (run with --irregular: the probability of large roll within 3 h, with and without the tank).
+    (run with --design DESIGN.toml, a config as for 'shiproll design'), one for irregular seas
+    (run with --irregular: the probability of large roll within 3 h, with and without the tank) and one
+    for active tanks (run with --active: each law's maps and pump cost against the passive tank's).
 
     CONFIG is a model file as for 'shiproll map' (kind heave-roll-pitch or heave-roll-pitch-tank);
     '--preset trawler' is the default ship with its U-tank. Every number carries its unit, every
@@ -71,6 +77,9 @@ def report_command(config, preset, frequency_ratio, wave_amplitude, method, desi
         if isinstance(irregular_realizations, bool) or irregular_realizations < 1:
             raise ShiprollInputError(f"--irregular-realizations: expected an integer >= 1, received {irregular_realizations!r}")
         irregular_settings = IrregularSettings(realizations=irregular_realizations)
+    if active and model.tank is None:
+        raise ShiprollInputError(f"--active: expected a model with a tank (heave-roll-pitch-tank), received kind "
+                                 f"{model.kind!r}")
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
     if out is None:  # after the inputs: every other argument is checked first
@@ -96,7 +105,18 @@ def report_command(config, preset, frequency_ratio, wave_amplitude, method, desi
             if model.tank is not None else {"without_tank": resolve_model(model)}
         with _progress_factory()("irregular seas") as callback:
             irregular_result = band_study(models, irregular_settings, progress=callback)
-    write_report(study, out, design, irregular=irregular_result)
-    summary = report_summary(study, design, irregular_result)
+    active_result = None
+    if active:
+        from shiproll.studies.active_comparison import controller_comparison, tank_variants
+        from shiproll.studies.coupled_design import resolved_with, without_tank
+
+        with_tank = _resolved(model)
+        variants = tank_variants(with_tank, resolved_with(with_tank, without_tank(model)))
+        with _progress_factory()("active tanks") as callback:
+            active_result = controller_comparison(variants, ratios.values, amplitudes.values,
+                                                  model.encounter.froude_number, model.encounter.heading,
+                                                  run=model.run, progress=callback)
+    write_report(study, out, design, irregular=irregular_result, active=active_result)
+    summary = report_summary(study, design, irregular_result, active_result)
     units = {name: unit for name in summary for prefix, unit in SUMMARY_UNITS.items() if name.startswith(prefix)}
     _emit({**summary, "method": method, "out": str(out)}, as_json, units=units)
