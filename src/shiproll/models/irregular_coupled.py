@@ -25,7 +25,9 @@ roll damping, the tank), with three changes:
 
 Rows of the state (one column per realization): 0-7 those of ``shiproll.models.coupled`` (z, phi,
 theta, tau and their rates), then the radiation states block by block (:data:`RADIATION_INPUTS`), then
-Theta, then the statistics rows (:data:`STATISTICS`). Rows of the parameters: those of
+Theta, then the statistics rows (:data:`STATISTICS`), and with an active tank (a controlled state,
+``n_state(..., controlled=True)``) the controller's rows of ``shiproll.models.active_tank`` after them
+(s0 = ``n_state(n_r)``: the passive layout unchanged; docs/theory.md section 15). Rows of the parameters: those of
 ``shiproll.models.coupled`` (the wave amplitude row 0: its regular wave and diffraction off), then
 ``P_SEA`` (the point's sea: its index into the shared component arrays), ``P_SPEED`` U [m/s],
 ``P_RAMP`` [s], ``P_PITCH_LIMIT`` [rad], then 2 N rows, a_n cos(chi0_n) and a_n sin(chi0_n) of its components.
@@ -48,6 +50,7 @@ import numpy as np
 from numba import njit
 
 from shiproll.models import coupled as base
+from shiproll.models.active_tank import N_CONTROLLER_STATES, controller_rates, controller_update
 from shiproll.models._restoring_kernel import tabulated_restoring, upright_restoring
 from shiproll.models.coupled import FAST
 
@@ -75,9 +78,10 @@ def n_parameters(components: int) -> int:
     return P_PHASES + 2 * components
 
 
-def n_state(radiation_states: int) -> int:
-    """State rows with ``radiation_states`` rows of the radiation blocks."""
-    return base.N_STATE + radiation_states + 1 + N_STATISTICS
+def n_state(radiation_states: int, controlled: bool = False) -> int:
+    """State rows with ``radiation_states`` rows of the radiation blocks; ``controlled``: with an active
+    tank's controller rows after the statistics rows (their first row is ``n_state(radiation_states)``)."""
+    return base.N_STATE + radiation_states + 1 + N_STATISTICS + (N_CONTROLLER_STATES if controlled else 0)
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST)
@@ -135,12 +139,17 @@ def irregular_coupled_rhs(t, y, dydt, p, sigma, coef_cos, coef_sin, rad_a, rad_b
     """y' of every realization of a chunk (module docstring): t (m,), y and dydt (n_state, m), p
     (n_parameters, m). Radiation: ``rad_a`` (n_r, n_r) block diagonal, ``rad_b``, ``rad_c`` (n_r,), the
     blocks' (first row, order, input) in ``blocks`` (len(RADIATION_INPUTS), 3), ``added_inf_33`` A33inf [kg];
-    the hull's table as ``shiproll.models.coupled.tabulated_coupled_rhs``."""
+    the hull's table as ``shiproll.models.coupled.tabulated_coupled_rhs``. A state with the controller's
+    rows after the statistics rows (``n_state(n_r, controlled=True)``) has an active tank: the pump's force
+    and the controller's rates from ``active_tank.controller_rates``; without them, the passive tank."""
     m = y.shape[1]
     stations = x.shape[0]
     n = sigma.shape[1]
     w = np.empty((base.N_SCRATCH, m))
     _trigonometry(y, p, w)
+    controller_rows = base.N_STATE + rad_b.shape[0] + 1 + N_STATISTICS  # n_state(n_r): the passive state's rows
+    if y.shape[0] >= controller_rows + N_CONTROLLER_STATES:
+        controller_rates(y, dydt, p, base.P_CONTROLLER, controller_rows, w, base.S_PUMP_FORCE)
     base_cos, base_sin = np.empty(n), np.empty(n)
     turned_cos, turned_sin = np.empty(n), np.empty(n)
     sums = np.empty(coef_cos.shape[2] + 1)
@@ -214,12 +223,15 @@ def irregular_coupled_rhs(t, y, dydt, p, sigma, coef_cos, coef_sin, rad_a, rad_b
     base.accelerations(y, dydt, p, w)
 
 
-def irregular_rhs(tabulated, seas, radiation):
+def irregular_rhs(tabulated, seas, radiation, controlled: bool = False):
     """A right-hand side rhs(t, y, dydt, p) for the batched integrator: :func:`irregular_coupled_rhs` with
     the hull's section table (``tabulated``, a ``shiproll.models.restoring.TabulatedRestoring``), the seas'
     shared arrays ``seas`` = (sigma, coef_cos, coef_sin) and the radiation system ``radiation`` = (rad_a,
     rad_b, rad_c, blocks, added_inf_33) in a one-line closure (compiled per study; the kernel itself is
-    cached on disk). Its ``chunk`` is the tabulated restoring's."""
+    cached on disk). Its ``chunk`` is the tabulated restoring's. ``controlled`` (an active tank, on the
+    state ``n_state(n_r, controlled=True)``): ``rhs.update`` is the integrator's discrete update after every
+    step, ``active_tank.controller_update`` on the controller's rows (the samples, the delay queue, the
+    pump's monitors)."""
     (table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
      density) = tabulated.kernel_arguments()
     upright, upright_low, upright_inverse, upright_step = tabulated.upright_arguments()[:4]
@@ -235,4 +247,12 @@ def irregular_rhs(tabulated, seas, radiation):
                               weight, density, upright, upright_low, upright_inverse, upright_step)
 
     rhs.chunk = base.TABULATED_CHUNK
+    if controlled:
+        s0 = n_state(rad_b.shape[0])
+
+        @njit(error_model="numpy")
+        def update(t, y, scratch, p):
+            controller_update(t, y, p, base.P_CONTROLLER, s0)
+
+        rhs.update = update
     return rhs

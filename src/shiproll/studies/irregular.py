@@ -21,9 +21,10 @@ Roll starts from the run's initial heel: in long-crested head or following seas 
 meets no roll moment, and the roll grows only parametrically from that disturbance.
 """
 
+import json
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import xarray as xr
@@ -32,6 +33,7 @@ from shiproll.descriptions.constants import GRAVITY
 from shiproll.descriptions.seas import SeaState
 from shiproll.descriptions.waves import encounter_frequency
 from shiproll.errors import ShiprollInputError, warn
+from shiproll.models import active_tank
 from shiproll.models import coupled as kernel
 from shiproll.models import irregular_coupled as irregular
 from shiproll.models.forward_speed import diffraction_at_speed
@@ -39,8 +41,8 @@ from shiproll.models.irregular_waves import components_for_duration, realization
 from shiproll.models.radiation import fit_radiation_table
 from shiproll.solvers import batch
 from shiproll.solvers.exceedance import binomial_interval, over_exposure
-from shiproll.studies.coupled import (DEFAULT_RUN, CoupledModel, _capsize_angles, forward_speed, in_blocks,
-                                      initial_states, ship_columns)
+from shiproll.studies.coupled import (DEFAULT_RUN, PUMP_VARIABLES, CoupledModel, _capsize_angles, controller_attrs,
+                                      forward_speed, in_blocks, initial_states, is_active, pump_records, ship_columns)
 from shiproll.studies.provenance import coordinate, provenance
 
 HEAVE_PITCH = ((3, 3), (3, 5), (5, 3), (5, 5))
@@ -283,7 +285,7 @@ def run_conditions(conditions: list[Condition], heading: float, settings: Irregu
             extra[first:first + count, j] = wave.amplitude * np.cos(chi0)
             extra[first + n:first + n + count, j] = wave.amplitude * np.sin(chi0)
         p_parts.append(np.vstack([p, extra]))
-        y_parts.append(initial_states(c.model, p, run))
+        y_parts.append(initial_states(c.model, p, run)[:kernel.N_STATE])  # an active tank's rows: below, at s0
     if uncovered_share > 0.01:
         warn(f"sea state: {100 * uncovered_share:.3g} % of a realization's energy lies outside the hydrodynamic table's "
              f"diffraction frequencies {hull.radiation.wave_frequency[0]:g} to {hull.radiation.wave_frequency[-1]:g} "
@@ -296,25 +298,58 @@ def run_conditions(conditions: list[Condition], heading: float, settings: Irregu
     p[kernel.P_OMEGA] = fastest
     p[irregular.P_RAMP] = ramp_periods * period
     n_r = radiation[1].size
-    y0 = np.zeros((irregular.n_state(n_r), p.shape[1]))
+    # an active tank anywhere: every column carries the controller's rows (a passive column's, C_LAW 0, stay idle
+    # and its motions keep the passive kernel's bits), one batch on one time step for all
+    controlled = any(is_active(c.model) for c in conditions)
+    s0 = irregular.n_state(n_r)
+    y0 = np.zeros((irregular.n_state(n_r, controlled), p.shape[1]))
     y0[:kernel.N_STATE] = np.hstack(y_parts)
-    rhs = irregular.irregular_rhs(hull.restoring.tabulated(), (sigma, coef_cos, coef_sin), radiation)
+    dt = period / settings.steps_per_period
+    sample_intervals = _prepare_controllers(conditions, p, y0, s0, dt) if controlled else np.full(p.shape[1], np.nan)
+    rhs = irregular.irregular_rhs(hull.restoring.tabulated(), (sigma, coef_cos, coef_sin), radiation, controlled)
     integrate = _integrator(rhs, parallel)  # compiles the right-hand side here, before the timed integration
     start = time.perf_counter()
     result = in_blocks(integrate, y0, p, progress, capsize_angle=_capsize_angles(hull, p.shape[1]),
                        block=PROGRESS_BLOCK, steps_per_period=settings.steps_per_period, periods=ramp_periods + 2 * window,
                        record_periods=window, angle_index=1)
     return {"result": result, "components": n, "record": 2 * window * period, "ramp": ramp_periods * period,
-            "time_step": period / settings.steps_per_period, "fastest": fastest, "n_radiation": n_r,
+            "time_step": dt, "fastest": fastest, "n_radiation": n_r, "controller_rows": s0 if controlled else None,
+            "steps_per_period": settings.steps_per_period, "omega": p[kernel.P_OMEGA],
+            "pumped": p[kernel.P_CONTROLLER + active_tank.C_LAW] != 0.0, "sample_intervals": sample_intervals,
             "integration_seconds": time.perf_counter() - start}
 
 
+def _prepare_controllers(conditions, p, y0, s0, dt) -> np.ndarray:
+    """An active tank's columns: its samples in whole steps ``dt`` [s] of the run, the nearest to its
+    sample_interval (``active_tank.set_sampling``; an irregular sea has no period for them to repeat with), a
+    warning where that is far from it, and the controller's initial rows s0 + X_* of ``y0`` (in place).
+    Returns the sample interval run per column [s] (NaN: no controller)."""
+    intervals = active_tank.set_sampling(p, kernel.P_CONTROLLER, dt)
+    active_tank.initial_controller_states(p, kernel.P_CONTROLLER, s0, y0)
+    warned, first = set(), 0
+    for c in conditions:
+        columns = slice(first, first + len(c.waves))
+        first += len(c.waves)
+        if not is_active(c.model) or c.model.tank.controller.source in warned:
+            continue
+        controller, run = c.model.tank.controller, float(intervals[columns].max())
+        if not controller.sample_interval / 1.5 <= run <= 1.5 * controller.sample_interval:
+            warned.add(controller.source)
+            warn(f"{controller.source}: sample_interval: {controller.sample_interval:g} s asked, {run:.3g} s run (whole "
+                 f"steps of the run's time step {dt:.3g} s); give a larger steps_per_period")
+    return intervals
+
+
 def _integrator(rhs, parallel):
-    """The integrator over one block of points for ``in_blocks``, its right-hand side compiled first."""
+    """The integrator over one block of points for ``in_blocks``, its right-hand side (and a controlled one's
+    update, ``rhs.update``) compiled first."""
     rhs.compile(batch.RHS_SIGNATURE)
+    update = getattr(rhs, "update", None)
+    if update is not None:
+        update.compile(batch.RHS_SIGNATURE)
 
     def run_block(y0, p, omega, **settings):
-        return batch.integrate_batch(rhs, y0, p, omega, parallel=parallel, **settings)
+        return batch.integrate_batch(rhs, y0, p, omega, parallel=parallel, update=update, **settings)
     return run_block
 
 
@@ -336,7 +371,25 @@ def _outcomes(out: dict) -> dict:
     square = result.final[stats + k:stats + 2 * k] / record
     std = np.sqrt(np.maximum(square - mean**2, 0.0))
     std[:, capsized | failed] = np.nan
-    return {"status": status, "roll_max": largest, "std": std, "mean": mean}
+    return {"status": status, "roll_max": largest, "std": std, "mean": mean, "pump": _pump_outcomes(out)}
+
+
+def _pump_outcomes(out: dict) -> dict:
+    """Per realization (all conditions in a row) the pump's numbers (``studies.coupled.PUMP_VARIABLES``) over
+    the record: both of the kernel's record windows, which are the record after the ramp (``run_conditions``),
+    joined: the largest |dp|, |Q|, |P| of the pump's monitors over them, and the energy drawn and the
+    saturated steps gained over them per hour and per step (``pump_records`` on the joined windows). NaN for a
+    realization without a pump (no tank, a passive tank) or without a whole record (capsized, failed)."""
+    result, s0 = out["result"], out["controller_rows"]
+    if s0 is None:
+        return {name: np.full(result.status.size, np.nan) for name in PUMP_VARIABLES}
+    # pump_records reads the regular kernel's controller rows N_STATE + X_*: the rows from s0 - N_STATE on hold
+    # the irregular kernel's s0 + X_* there
+    rows = slice(s0 - kernel.N_STATE, None)
+    record = replace(result, maxima=np.maximum(result.maxima, result.previous_maxima)[rows],
+                     minima=np.minimum(result.minima, result.previous_minima)[rows])
+    numbers = pump_records(record, out["omega"], out["steps_per_period"])
+    return {name: np.where(out["pumped"], values, np.nan) for name, values in numbers.items()}
 
 
 def exceedance(roll_max, status, thresholds, record: float, exposure: float, confidence: float, method: str) -> dict:
@@ -382,7 +435,17 @@ def irregular_study(models: dict, seas: list, froude_numbers, heading: float, se
         roll_std, pitch_std, tank_std [deg], hs_realized [m] (4 sigma of the elevation met at G over the
         record). Per condition: exceedance_probability, ci_low, ci_high (over the exposure), the record's
         probability, capsize_probability (with its interval), trials, failed. Coords of sea: spectrum,
-        significant_height, peak_period (T_p of JONSWAP and PM, else NaN), zero_crossing_period.
+        significant_height, peak_period (T_p of JONSWAP and PM, else NaN), zero_crossing_period; of tank:
+        controller (its law, "passive" for a tank with the pump off, "none" without a tank).
+
+        Where a model's tank is active (``studies.coupled.is_active``), the pump's numbers over the record
+        (``studies.coupled.PUMP_VARIABLES``: pump_pressure_max [Pa], pump_flow_max [m3/s], pump_power_max [W],
+        pump_energy_per_hour [kW h], pump_saturated_fraction) per realization, NaN without a pump or a whole
+        record (capsized, failed), and their means over the realizations with a record per condition
+        (``<name>_mean``); controller_sample_interval [s] per tank (the sample interval run: whole steps of the
+        run's step) and the attribute controller_settings (JSON, per tank name: ``controller_attrs``). Models with
+        different laws, passive tanks and no tank run in one batch; a passive tank there has the bits of a study
+        without any active tank.
     """
     if not models:
         raise ShiprollInputError("models: expected at least one model (the ship with its tank and without)")
@@ -434,8 +497,22 @@ def irregular_study(models: dict, seas: list, froude_numbers, heading: float, se
         "trials": (cond, probabilities["trials"], {"long_name": "realizations counted (not failed)"}),
         "failed": (cond, probabilities["failed"], {"long_name": "realizations that failed numerically (left out)"}),
     }
+    active = [name for name in names if is_active(models[name])]
+    if active:
+        for name, (units, text) in PUMP_VARIABLES.items():
+            values = grid(outcome["pump"][name])
+            data[name] = (dims, values, {"long_name": f"{text} (NaN: no pump, or the record not whole)", "units": units})
+            data[f"{name}_mean"] = (cond, _mean_over_realizations(values),
+                                    {"long_name": f"mean over the realizations with a whole record: {text}",
+                                     "units": units})
+        # one time step for the whole run: a controller's columns share their sample interval
+        intervals = grid(out["sample_intervals"]).reshape(len(names), -1)[:, 0]
+        data["controller_sample_interval"] = (
+            ("tank",), intervals,
+            {"long_name": "sample interval of the controller run (whole time steps; NaN: no controller)", "units": "s"})
     coords = {
         "tank": ("tank", names),
+        "controller": ("tank", [controller_attrs(models[name])["controller"] for name in names]),
         "froude_number": coordinate(froude, "froude_number", "Froude number", "1"),
         "realization": ("realization", np.arange(r)),
         "threshold": coordinate(np.degrees(settings.thresholds), "threshold", "roll threshold", "deg"),
@@ -461,7 +538,17 @@ def irregular_study(models: dict, seas: list, froude_numbers, heading: float, se
     ds.attrs["exposure_rule"] = (f"P over the exposure T = 1 - (1 - p)^(T / t) from the share p of records of t = "
                                  f"{out['record']:.6g} s exceeding (T = {settings.exposure:g} s): the exposure taken as "
                                  "independent records of the same sea")
+    if active:
+        ds.attrs["controller_settings"] = json.dumps(
+            {name: json.loads(controller_attrs(models[name])["controller_settings"]) for name in active})
     return ds
+
+
+def _mean_over_realizations(values) -> np.ndarray:
+    """The mean over the last axis of the finite values (NaN where none)."""
+    known = np.isfinite(values)
+    count = known.sum(axis=-1)
+    return np.where(count > 0, np.where(known, values, 0.0).sum(axis=-1) / np.maximum(count, 1), np.nan)
 
 
 def parametric_band_seas(model: CoupledModel, froude_numbers, heights, *, ratio: float = BAND_RATIO,
