@@ -31,15 +31,22 @@ def ships():
     return {"with_tank": resolve_model(file), "without_tank": resolve_model(without_tank(file))}
 
 
-def one_component(model, ratio, amplitude, froude_number, heading, run, periods_ramp=10, periods_record=300):
-    """The irregular kernel on a one-component 'sea': the regular wave of ``simulate`` at w_e / w4 = ratio."""
+def one_component_run(model, ratio, amplitude, froude_number, heading, run, periods_ramp=10, periods_record=300):
+    """``simulate`` at w_e / w4 = ratio and the irregular kernel's run (``run_conditions``) on a one-component
+    'sea' of its regular wave."""
     regular = simulate(model, ratio, amplitude, froude_number, heading, run=run)
     w, we = regular.attrs["wave_frequency"], regular.attrs["encounter_frequency"]
     waves = [WaveComponents(np.array([w]), np.array([amplitude]), np.array([0.4]), (w, w), 0.0)]
     period = 2 * math.pi / we
     settings = irregular.IrregularSettings(duration=periods_record * period, ramp=periods_ramp * period,
                                            realizations=1, steps_per_period=48)
-    out = irregular.run_conditions([irregular.Condition(model, froude_number, waves)], heading, settings, run=run)
+    return regular, irregular.run_conditions([irregular.Condition(model, froude_number, waves)], heading, settings,
+                                             run=run)
+
+
+def one_component(model, ratio, amplitude, froude_number, heading, run, periods_ramp=10, periods_record=300):
+    """The irregular kernel on a one-component 'sea': the regular wave of ``simulate`` at w_e / w4 = ratio."""
+    regular, out = one_component_run(model, ratio, amplitude, froude_number, heading, run, periods_ramp, periods_record)
     result = out["result"]
 
     def amplitude_of(row):

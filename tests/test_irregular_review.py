@@ -66,9 +66,9 @@ def _built(model, waves, speed, heading, monkeypatch, *, compile_rhs=False, run=
     got = {}
     make_rhs = irregular_coupled.irregular_rhs
 
-    def keep_rhs(tabulated, seas, radiation):
+    def keep_rhs(tabulated, seas, radiation, controlled=False):
         got["seas"] = seas
-        return make_rhs(tabulated, seas, radiation) if compile_rhs else None
+        return make_rhs(tabulated, seas, radiation, controlled) if compile_rhs else None
 
     def stop(rhs, parallel):
         got["rhs"] = rhs

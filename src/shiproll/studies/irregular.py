@@ -371,10 +371,10 @@ def _outcomes(out: dict) -> dict:
     square = result.final[stats + k:stats + 2 * k] / record
     std = np.sqrt(np.maximum(square - mean**2, 0.0))
     std[:, capsized | failed] = np.nan
-    return {"status": status, "roll_max": largest, "std": std, "mean": mean, "pump": _pump_outcomes(out)}
+    return {"status": status, "roll_max": largest, "std": std, "mean": mean, "pump": pump_outcomes(out)}
 
 
-def _pump_outcomes(out: dict) -> dict:
+def pump_outcomes(out: dict) -> dict:
     """Per realization (all conditions in a row) the pump's numbers (``studies.coupled.PUMP_VARIABLES``) over
     the record: both of the kernel's record windows, which are the record after the ramp (``run_conditions``),
     joined: the largest |dp|, |Q|, |P| of the pump's monitors over them, and the energy drawn and the
