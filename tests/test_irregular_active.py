@@ -13,6 +13,7 @@ import pytest
 from shiproll.descriptions.controller import Controller
 from shiproll.descriptions.coupled import load_model_file
 from shiproll.descriptions.presets import COUPLED, preset_path
+from shiproll.descriptions.seas import SeaState
 from shiproll.models import active_tank, irregular_coupled
 from shiproll.studies import irregular
 from shiproll.studies.coupled import PUMP_VARIABLES, resolve_model
@@ -155,3 +156,16 @@ def test_a_working_roll_rate_law_lowers_the_exceedance_within_the_pumps_limits(m
     # the per-condition numbers are the realizations' means
     np.testing.assert_allclose(at.pump_energy_per_hour_mean.sel(tank="roll-rate"),
                                at.pump_energy_per_hour.sel(tank="roll-rate").mean("realization"), rtol=1e-12)
+
+
+def test_a_sample_interval_far_below_the_runs_step_warns_and_says_what_was_run(ships):
+    # the controller samples in whole steps of the run: one asked far shorter than a step is run at one step
+    fast = _with_controller(ships["with_tank"], Controller("roll-rate", sample_interval=0.001, gains=WORKING))
+    settings = irregular.IrregularSettings(duration=20.0, ramp=5.0, realizations=1, components=10, lost_energy=0.05,
+                                           exposure=20.0)
+    seas = [SeaState("jonswap", significant_height=1.0, peak_period=6.0)]
+    with pytest.warns(Warning) as caught:
+        ds = irregular.irregular_study({"fast": fast}, seas, [0.0], math.pi, settings)
+    step = json.loads(ds.attrs["solver_settings"])["time_step"]
+    assert any("sample_interval: 0.001 s asked" in str(w.message) for w in caught)
+    assert float(ds.controller_sample_interval.sel(tank="fast")) == pytest.approx(step, rel=1e-12)

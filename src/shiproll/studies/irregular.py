@@ -17,6 +17,10 @@ episodes of large roll in separate stretches of the same sea are independent (th
 beyond the correlation time of the sea, a few tens of seconds) and it counts the roll's start-up from
 the initial heel once per record.
 
+A model whose tank has a controller (an active tank, docs/theory.md sections 14.8 and 15) runs with its
+controller's rows and update, and the study reports its pump's largest pressure, flow and power, the energy it
+draws per hour and the share of steps its limits cut, over each record.
+
 Roll starts from the run's initial heel: in long-crested head or following seas a symmetric hull
 meets no roll moment, and the roll grows only parametrically from that disturbance.
 """
@@ -330,11 +334,12 @@ def _prepare_controllers(conditions, p, y0, s0, dt) -> np.ndarray:
     for c in conditions:
         columns = slice(first, first + len(c.waves))
         first += len(c.waves)
-        if not is_active(c.model) or c.model.tank.controller.source in warned:
+        if not is_active(c.model):
             continue
         controller, run = c.model.tank.controller, float(intervals[columns].max())
-        if not controller.sample_interval / 1.5 <= run <= 1.5 * controller.sample_interval:
-            warned.add(controller.source)
+        key = (controller.source, controller.sample_interval)
+        if key not in warned and not controller.sample_interval / 1.5 <= run <= 1.5 * controller.sample_interval:
+            warned.add(key)
             warn(f"{controller.source}: sample_interval: {controller.sample_interval:g} s asked, {run:.3g} s run (whole "
                  f"steps of the run's time step {dt:.3g} s); give a larger steps_per_period")
     return intervals
