@@ -149,7 +149,7 @@ def irregular_coupled_rhs(t, y, dydt, p, sigma, coef_cos, coef_sin, rad_a, rad_b
     _trigonometry(y, p, w)
     controller_rows = base.N_STATE + rad_b.shape[0] + 1 + N_STATISTICS  # n_state(n_r): the passive state's rows
     if y.shape[0] >= controller_rows + N_CONTROLLER_STATES:
-        controller_rates(y, dydt, p, base.P_CONTROLLER, controller_rows, w, base.S_PUMP_FORCE)
+        controller_rates(y, dydt, p, base.P_CONTROLLER, controller_rows, w, base.S_PUMP_FORCE, base.S_TAN_TAU)
     base_cos, base_sin = np.empty(n), np.empty(n)
     turned_cos, turned_sin = np.empty(n), np.empty(n)
     sums = np.empty(coef_cos.shape[2] + 1)

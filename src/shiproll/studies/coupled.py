@@ -549,11 +549,10 @@ PUMP_VARIABLES = {
 }
 
 
-def pump_records(result: batch.BatchResult, omega, steps_per_period: int) -> dict:
-    """The pump's numbers (PUMP_VARIABLES, arrays (n,)) from the records of an active tank's run: the
-    monitors' extremes over the record window, and the energy and saturated steps gained over it (their
-    rows only grow) per hour and per step."""
-    s0 = kernel.N_STATE
+def pump_records(result: batch.BatchResult, omega, steps_per_period: int, s0: int = kernel.N_STATE) -> dict:
+    """The pump's numbers (PUMP_VARIABLES, arrays (n,)) from the records of an active tank's run, its
+    controller's rows from ``s0`` (the regular kernel's N_STATE): the monitors' extremes over the record
+    window, and the energy and saturated steps gained over it (their rows only grow) per hour and per step."""
 
     def largest(row):
         return np.maximum(np.abs(result.maxima[s0 + row]), np.abs(result.minima[s0 + row]))

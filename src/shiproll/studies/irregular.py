@@ -388,12 +388,9 @@ def pump_outcomes(out: dict) -> dict:
     result, s0 = out["result"], out["controller_rows"]
     if s0 is None:
         return {name: np.full(result.status.size, np.nan) for name in PUMP_VARIABLES}
-    # pump_records reads the regular kernel's controller rows N_STATE + X_*: the rows from s0 - N_STATE on hold
-    # the irregular kernel's s0 + X_* there
-    rows = slice(s0 - kernel.N_STATE, None)
-    record = replace(result, maxima=np.maximum(result.maxima, result.previous_maxima)[rows],
-                     minima=np.minimum(result.minima, result.previous_minima)[rows])
-    numbers = pump_records(record, out["omega"], out["steps_per_period"])
+    record = replace(result, maxima=np.maximum(result.maxima, result.previous_maxima),
+                     minima=np.minimum(result.minima, result.previous_minima))
+    numbers = pump_records(record, out["omega"], out["steps_per_period"], s0)
     return {name: np.where(out["pumped"], values, np.nan) for name, values in numbers.items()}
 
 
