@@ -6,14 +6,15 @@ import math
 import numpy as np
 
 # units of common summary names when the caller has none from a Dataset
-_SUFFIX_UNITS = (("_deg", "deg"), ("_frequency", "rad/s"), ("_period", "s"), ("_time", "s"), ("_kn", "kn"))
+_SUFFIX_UNITS = (("_deg", "deg"), ("_frequency", "rad/s"), ("_period", "s"), ("_time", "s"), ("_kn", "kn"),
+                 ("_kpa", "kPa"), ("_kw", "kW"), ("_kwh", "kW h"))
 _NAME_UNITS = {"frequency": "rad/s", "frequencies": "rad/s", "speed": "m/s", "wave_length": "m", "wave_amplitude": "m",
                "gm": "m", "gz": "m", "max_gz": "m", "gm_calm": "m", "gm_mean": "m", "gm_max": "m", "gm_min": "m",
                "mean_gm_shift": "m", "delta_gm": "m", "delta_gm_half_range": "m", "crest_x": "m",
                "angle_of_vanishing_stability": "deg", "heel_at_max_gz": "deg", "h_critical": "1", "duration": "s",
                "final_time": "s", "peak_roll_reduction": "%", "best_peak_roll_reduction": "%",
                "peak_moment_ratio": "N m/rad", "capsize_time": "s", "heave_amplitude": "m", "tank_fluid_mass": "kg",
-               "unstable_area": "m"}
+               "unstable_area": "m", "pump_flow_max": "m3/s"}
 LIST_SHOWN = 6  # a longer list is shown by its first values and its length
 
 

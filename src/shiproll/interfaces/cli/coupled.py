@@ -48,7 +48,36 @@ def _tank_option():
              "otherwise (see 'shiproll presets list').")
 
 
+class LawChoice(click.Choice):
+    """``--controller NAME``: a law of ``descriptions.controller.LAWS``; "none" said to be ``--tank none``."""
+
+    def convert(self, value, param, ctx):
+        if value == NONE:
+            self.fail(f"'none' is not a law (no tank: --tank none); expected one of {', '.join(self.choices)}", param, ctx)
+        return super().convert(value, param, ctx)
+
+
+def _controller_options(f):
+    from shiproll.descriptions.controller import LAWS
+
+    f = click.option("--pump-max-power", type=FLOAT, metavar="W",
+                     help="The pump's largest power |dp Q| [W], driving or braking; default the file's [controller].")(f)
+    f = click.option("--pump-max-flow", type=FLOAT, metavar="M3S",
+                     help="The pump's largest flow [m^3/s] (its curve: no pressure added beyond it); default the "
+                          "file's [controller].")(f)
+    f = click.option("--pump-max-pressure", type=FLOAT, metavar="PA",
+                     help="The pump's largest pressure rise across the duct [Pa]; default the file's [controller].")(f)
+    return click.option(
+        "--controller", type=LawChoice(list(LAWS)), metavar="NAME",
+        help="An active tank: a pump in the duct driven by this law (passive: the pump off; roll-rate: the fluid "
+             "driven against the roll rate; lyapunov: the energy-based law for parametric roll after Holden et al. "
+             "2009; tuning: the tank kept tuned to the measured roll frequency; docs/theory.md section 15), its gains, "
+             "pump limits, sampling and delay from the model file's [controller] (the defaults without one); default "
+             "the file's [controller] law.")(f)
+
+
 def _design_options(f):
+    f = _controller_options(f)
     f = click.option("--tank-damping", type=FLOAT, metavar="ETA",
                      help="Tank damping ratio eta_t [-] (Neves et al. 2007 study 0.2 and 0.3).")(f)
     f = click.option("--tank-mass-ratio", type=FLOAT, metavar="M",
@@ -98,8 +127,16 @@ def _with(options):
 
 
 def _model(config, preset, tank, tuning, mass, damping, froude_number=None, restoring=None, heading_deg=None,
-           radiation=None):
-    """The model file (or preset) with the flags applied: (ModelFile, ShipRoom)."""
+           radiation=None, controller=None, pump=None):
+    """The model file (or preset) with the flags applied: (ModelFile, ShipRoom). ``controller`` (a law name)
+    and ``pump`` ({"--pump-max-power": W, ...}) as :func:`_with_controller` takes them."""
+    model, room = _designed_model(config, preset, tank, tuning, mass, damping, froude_number, restoring, heading_deg,
+                                  radiation)
+    return _with_controller(model, controller, pump or {}), room
+
+
+def _designed_model(config, preset, tank, tuning, mass, damping, froude_number, restoring, heading_deg, radiation):
+    """:func:`_model` before its controller."""
     from dataclasses import replace
 
     from shiproll.descriptions.coupled import load_model_file
@@ -142,6 +179,44 @@ def _model(config, preset, tank, tuning, mass, damping, froude_number=None, rest
             message = message.replace(f": {key}:", f": {flag}:")
         raise ShiprollInputError(message) from None
     return model, room
+
+
+PUMP_FLAGS = {"--pump-max-pressure": "max_pressure", "--pump-max-flow": "max_flow", "--pump-max-power": "max_power"}
+
+
+def _pump_flags(max_pressure, max_flow, max_power) -> dict:
+    """{flag: value} of the pump flags given."""
+    given = zip(PUMP_FLAGS, (max_pressure, max_flow, max_power))
+    return {flag: value for flag, value in given if value is not None}
+
+
+def _with_controller(model, law, pump: dict):
+    """The model with ``--controller LAW`` (the file's [controller] pump and gains, or the defaults, under that
+    law; None: the file's own law) and the pump flags (``pump``: {flag: value}) over the file's limits."""
+    from dataclasses import replace
+
+    from shiproll.descriptions.controller import Controller
+
+    for flag, value in pump.items():
+        _number(value, flag, gt=0)
+    if model.tank is None:
+        if law not in (None, "passive"):
+            raise ShiprollInputError(f"--controller: expected a model with a tank for the pump (the {model.kind} model "
+                                     f"has none: --tank none, or a model without [tank]), received --controller {law}")
+        if pump:
+            raise ShiprollInputError(f"{next(iter(pump))}: expected a model with a tank and an active --controller, "
+                                     f"received the {model.kind} model without a tank")
+        return model
+    controller = model.tank.controller or Controller(source="--controller (the default pump and gains)")
+    if law is not None:
+        controller = controller.with_law(law)
+    if pump and not controller.active:
+        raise ShiprollInputError(f"{next(iter(pump))}: expected an active controller for the pump (--controller "
+                                 f"roll-rate, lyapunov or tuning, or a [controller] law in the model file), received "
+                                 f"law {controller.law!r}")
+    if pump:
+        controller = controller.with_values(source=controller.source, **{PUMP_FLAGS[f]: v for f, v in pump.items()})
+    return replace(model, tank=replace(model.tank, controller=controller))
 
 
 def _number(value, flag, *, gt=None, ge=None, nonzero=False):
@@ -218,9 +293,10 @@ def _write(ds, out, plot, figure_name):
 @out_option((".nc", ".csv"), "the time series")
 @_plot_option("heave, roll, pitch and the tank against time")
 @json_option
-def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, frequency_ratio, wave_amplitude,
-                     initial_heel_deg, initial_heave, start, duration, capsize_angle_deg, froude_number, heading_deg,
-                     integrator, restoring, radiation, out, plot, as_json):
+def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, controller, pump_max_pressure,
+                     pump_max_flow, pump_max_power, frequency_ratio, wave_amplitude, initial_heel_deg, initial_heave, start,
+                     duration, capsize_angle_deg, froude_number, heading_deg, integrator, restoring, radiation, out, plot,
+                     as_json):
     """Time series of heave, roll, pitch and the tank fluid of the coupled model (Neves et al. 2007
     eqs. 5, 8-1 ... 8-4) in regular head or following seas, from a small heel.
 
@@ -232,12 +308,12 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
     1 deg and not halving from one record window to the next, or growing by more than 10 %),
     capsized or failed; the amplitudes are the steady ones over the last recorded encounter periods.
     """
-    from shiproll.interfaces.summary import dataset_summary
+    from shiproll.interfaces.summary import dataset_summary, pump_summary
     from shiproll.studies.coupled import simulate
     from shiproll.studies.coupled_design import tank_design
 
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring,
-                         heading_deg, radiation)
+                         heading_deg, radiation, controller, _pump_flags(pump_max_pressure, pump_max_flow, pump_max_power))
     model = _run_settings(model, initial_heel_deg, duration, capsize_angle_deg, initial_heave, start)
     ratio = _number(frequency_ratio, "--frequency-ratio", gt=0) or model.encounter.frequency_ratio
     amplitude = _number(wave_amplitude, "--wave-amplitude", ge=0)
@@ -253,9 +329,18 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
             *(k for k in ("outside_fit_box", "tank_beyond_model") if k in ds.attrs))
     summary = {"model": model.kind, "frequency_ratio": ratio, "wave_amplitude": amplitude,
                "froude_number": model.encounter.froude_number, "heading_deg": math.degrees(model.encounter.heading),
-               **dataset_summary(ds, [], keys),
+               **dataset_summary(ds, [], keys), **pump_summary(ds),
                **tank_design(model, room), "out": str(out) if out else None, "plot": str(plot) if plot else None}
     _emit(summary, as_json)
+
+
+def _check_floquet(model) -> None:
+    """--method floquet takes the passive tank only (the closed-loop map, the controller's states in the variational
+    equation, is another change of issue 19)."""
+    if model.tank is not None and model.tank.active:
+        raise ShiprollInputError(f"--method floquet: the closed-loop Floquet map of an active tank (the controller's "
+                                 f"states in the variational equation) is built by another change; use --method "
+                                 f"time-domain with --controller {model.tank.controller.law}, or --controller passive")
 
 
 def _resolved(model):
@@ -284,8 +369,9 @@ def _axis(value, flag, default, **bounds):
 @out_option((".nc", ".csv"), "the map")
 @_plot_option("the map")
 @json_option
-def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, frequency_ratio, wave_amplitude,
-                method, froude_number, heading_deg, integrator, restoring, radiation, out, plot, as_json):
+def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, controller, pump_max_pressure,
+                pump_max_flow, pump_max_power, frequency_ratio, wave_amplitude, method, froude_number, heading_deg,
+                integrator, restoring, radiation, out, plot, as_json):
     """Limits of stability over (w_e/w4, A_w) (Neves et al. 2007 Figs. 7-11): for each point the
     steady roll amplitude [rad] and the state, 0 stable, 1 unstable, 2 capsized, 3 numerical
     failure (a failure at one point leaves the others as they are). Time domain: unstable is a roll
@@ -299,12 +385,14 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
     the unstable or capsized cells times the cell area (a failed cell, no result, counted apart in
     failed_fraction).
     """
-    from shiproll.interfaces.summary import dataset_summary
+    from shiproll.interfaces.summary import dataset_summary, pump_summary
     from shiproll.studies.coupled import stability_map
     from shiproll.studies.coupled_design import tank_design
 
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring,
-                         heading_deg, radiation)
+                         heading_deg, radiation, controller, _pump_flags(pump_max_pressure, pump_max_flow, pump_max_power))
+    if method == "floquet":
+        _check_floquet(model)
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
     outputs_ready()
@@ -319,7 +407,8 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
             *(k for k in ("integrated_fraction", "outside_fit_box_fraction", "tank_beyond_model_fraction")
               if k in ds.attrs))
     summary = {"model": model.kind, "method": method, "froude_number": model.encounter.froude_number,
-               "heading_deg": math.degrees(model.encounter.heading), **dataset_summary(ds, [], keys), **tank_design(model, room), "out": str(out) if out else None,
+               "heading_deg": math.degrees(model.encounter.heading), **dataset_summary(ds, [], keys),
+               **pump_summary(ds), **tank_design(model, room), "out": str(out) if out else None,
                "plot": str(plot) if plot else None}
     _emit(summary, as_json)
 

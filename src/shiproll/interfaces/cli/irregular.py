@@ -12,8 +12,8 @@ from shiproll.descriptions.seas import SPECTRUM_NAMES
 from shiproll.errors import ShiprollInputError, ShiprollWarning, warn
 from shiproll.interfaces.cli._common import FLOAT, INPUT_FILE, _emit, _progress_factory, cli, json_option, out_option, \
     outputs_ready
-from shiproll.interfaces.cli.coupled import _design_options, _model, _number, _plot_option, _resolved, _run_settings, \
-    _with, _write, config_argument, model_preset_option
+from shiproll.interfaces.cli.coupled import _design_options, _model, _number, _plot_option, _pump_flags, _resolved, \
+    _run_settings, _with, _write, config_argument, model_preset_option
 
 WITH_TANK, WITHOUT_TANK = "with tank", "without tank"
 # the most work one command takes on (a slip of a few zeros would ask for hours or the machine's memory)
@@ -268,9 +268,9 @@ def _sea_flags(periods_help):
 
 
 def _prepare(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, heading_deg, initial_heel_deg,
-             capsize_angle_deg):
+             capsize_angle_deg, controller=None, pump=None):
     model, room = _hull_model(*_model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping,
-                                      heading_deg=heading_deg))
+                                      heading_deg=heading_deg, controller=controller, pump=pump))
     return _run_settings(model, initial_heel_deg, None, capsize_angle_deg), room
 
 
@@ -310,10 +310,11 @@ def _header(model, ds) -> dict:
 @out_option((".nc",), "every realization's outcomes and the probabilities")
 @_plot_option("the distribution of the largest roll and the standard deviations")
 @json_option
-def irregular_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, spectrum, spectrum_file, hs,
-                      tp, tz, t1, gamma, froude_number, speed_kn, heading_deg, realizations, duration, ramp, components,
-                      lost_energy, random_amplitudes, seed, thresholds_deg, exposure_h, initial_heel_deg,
-                      capsize_angle_deg, compare_bare, out, plot, as_json):
+def irregular_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, controller, pump_max_pressure,
+                      pump_max_flow, pump_max_power, spectrum, spectrum_file, hs, tp, tz, t1, gamma, froude_number,
+                      speed_kn, heading_deg, realizations, duration, ramp, components, lost_energy, random_amplitudes,
+                      seed, thresholds_deg, exposure_h, initial_heel_deg, capsize_angle_deg, compare_bare, out, plot,
+                      as_json):
     """The probability of large roll in a long-crested irregular sea: N random-phase realizations of
     the sea state through the coupled heave-roll-pitch(-tank) model (the hull's exact restoring with each
     component's wave along the hull, radiation by Cummins' equation), and from their records the
@@ -330,7 +331,8 @@ def irregular_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_d
     from shiproll.studies.coupled_design import tank_design
 
     model, room = _prepare(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, heading_deg,
-                           initial_heel_deg, capsize_angle_deg)
+                           initial_heel_deg, capsize_angle_deg, controller,
+                           _pump_flags(pump_max_pressure, pump_max_flow, pump_max_power))
     froude = _froude_number(model, froude_number, speed_kn)
     if spectrum_file is not None:
         given = [flag for flag, value in (("--hs", hs), ("--tp", tp), ("--tz", tz), ("--t1", t1), ("--gamma", gamma))
@@ -356,6 +358,7 @@ def irregular_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_d
                "peak_period": float(ds["peak_period"][0]), "zero_crossing_period": float(ds["zero_crossing_period"][0]),
                "peak_enhancement": sea.peak_enhancement, "froude_number": froude, "speed_kn": _speed_kn(ds)[0],
                **irregular_summary(ds, labels[0]), "tank_label": labels[0]}
+    summary.update(_pump_of(ds, labels[0]))
     if labels[0] == WITHOUT_TANK:
         del summary["tank_std_deg"]  # no tank
     if WITHOUT_TANK in labels[1:]:
@@ -363,6 +366,23 @@ def irregular_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_d
     summary.update(tank_design(model, room))
     summary.update(out=str(out) if out else None, plot=str(plot) if plot else None)
     _emit(summary, as_json, _irregular_lines(summary, labels))
+
+
+def _has_pump(ds) -> bool:
+    from shiproll.interfaces.summary import PUMP_SUMMARY
+
+    return all(name in ds.data_vars for name in PUMP_SUMMARY)
+
+
+def _pump_of(ds, label) -> dict:
+    """The controller and the pump's numbers of the tank label ``label`` (``interfaces.summary.pump_summary``) where
+    the study's Dataset has them (an active tank): the largest over its realizations (and a map's cells), the mean
+    energy per hour and saturated share; ``label`` None: the controller alone."""
+    from shiproll.interfaces.summary import pump_summary
+
+    if label is None or not _has_pump(ds):
+        return {k: v for k, v in pump_summary(ds).items() if k == "controller"}
+    return pump_summary(ds.sel(tank=label), "realizations")
 
 
 def _froude_number(model, froude_number, speed_kn) -> float:
@@ -408,8 +428,20 @@ def _irregular_lines(summary: dict, labels) -> list[str]:
             ("capsized/failed", lambda r: f"{r['capsized']} / {r['failed']}"))
     for name, cell in rows:
         lines.append(name.ljust(26) + "".join(f"{cell(r):>34s}" for r in runs))
+    if "pump_over" in summary:
+        lines.append(_pump_line(summary["controller"], summary))
     lines.append(summary["exposure_rule"])
     return lines
+
+
+def _pump_line(law: str, pump: dict) -> str:
+    """The pump's numbers of a ``pump_summary`` of many realizations as one line."""
+    def fmt(value):
+        return "-" if value is None else format(value, ".3g")
+
+    return (f"pump ({law}): largest {fmt(pump['pump_pressure_max_kpa'])} kPa, {fmt(pump['pump_flow_max'])} m3/s, "
+            f"{fmt(pump['pump_power_max_kw'])} kW; mean {fmt(pump['pump_energy_per_hour_mean_kwh'])} kW h per hour, "
+            f"saturated {fmt(pump['pump_saturated_fraction_mean'])} of the steps ({pump['pump_over']})")
 
 
 # --- the map --------------------------------------------------------------------------------------
@@ -450,10 +482,11 @@ def _froude_axis(model, froude_number, speed_kn):
 @out_option((".nc",), "the map: every cell's probabilities and realizations")
 @_plot_option("a heat map per speed of P(|roll| > the first threshold) with tank, without, and their difference")
 @json_option
-def irregular_map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, spectrum, hs, tp, tz,
-                          gamma, froude_number, speed_kn, heading_deg, realizations, duration, ramp, components,
-                          lost_energy, random_amplitudes, seed, thresholds_deg, exposure_h, initial_heel_deg,
-                          capsize_angle_deg, out, plot, as_json):
+def irregular_map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, controller,
+                          pump_max_pressure, pump_max_flow, pump_max_power, spectrum, hs, tp, tz, gamma, froude_number,
+                          speed_kn, heading_deg, realizations, duration, ramp, components, lost_energy,
+                          random_amplitudes, seed, thresholds_deg, exposure_h, initial_heel_deg, capsize_angle_deg, out,
+                          plot, as_json):
     """The probability of large roll over a grid of sea states (H_s x T_p, or H_s x T_z for ittc) and
     speeds, with the tank and without it on the same realizations (a model without a tank: without
     only), as 'shiproll irregular' computes it for each cell. The NetCDF file holds the grid as
@@ -470,7 +503,8 @@ def irregular_map_command(config, preset, tank, tank_tuning, tank_mass_ratio, ta
     from shiproll.studies.coupled_design import tank_design
 
     model, room = _prepare(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, heading_deg,
-                           initial_heel_deg, capsize_angle_deg)
+                           initial_heel_deg, capsize_angle_deg, controller,
+                           _pump_flags(pump_max_pressure, pump_max_flow, pump_max_power))
     froude = _froude_axis(model, froude_number, speed_kn)
     name = _spectrum(spectrum)
     flag, period_name = ("--tz", "zero_crossing_period") if name == "ittc" else ("--tp", "peak_period")
@@ -510,6 +544,8 @@ def irregular_map_command(config, preset, tank, tank_tuning, tank_mass_ratio, ta
                "cells": len(cells), "breaking_cells": breaking,
                "steepness_limit": "DNV-RP-C205 section 3.5.5.4: H_s / lambda_p <= 1/15 up to T_p = 8 s, 1/25 from 15 s",
                **irregular_map_summary(ds), **tank_design(model, room),
+               **_pump_of(ds, None),
+               **({"pump": {label: _pump_of(ds, label) for label in ds["tank"].values.tolist()}} if _has_pump(ds) else {}),
                "out": str(out) if out else None, "plot": str(plot) if plot else None}
     _emit(summary, as_json, _map_lines(summary, period_name, np))
 
@@ -555,5 +591,8 @@ def _map_lines(summary: dict, period_name: str, np) -> list[str]:
             for i, h in enumerate(summary["significant_height"]):
                 row = np.asarray(result["exceedance_probability"], float)[i, :, k]
                 lines.append(f"{h:8.3g}" + "".join(f"{v:8.3f}" if np.isfinite(v) else f"{'-':>8s}" for v in row))
+    for label, pump in summary.get("pump", {}).items():
+        if "pump_over" in pump:
+            lines.append(f"{label}: " + _pump_line(summary["controller"], pump))
     lines.append(summary["exposure_rule"])
     return lines
