@@ -25,8 +25,17 @@ Keys that can be swept:
   ``tank.damping`` eta_t [-]: the tank designed as ``shiproll.studies.coupled_design.with_tank_design``;
 - ``tank.present`` 1 or 0: 0 maps the ship without its tank (``coupled_design.without_tank``; the
   tank design keys of that task are then not applied), e.g. the no-tank reference of a design;
+- ``controller.law`` (a list of law names: passive, roll-rate, lyapunov, tuning) and ``controller.KEY`` for any
+  number of a [controller] table (``shiproll.descriptions.controller``: ``max_pressure`` [Pa], ``max_flow``
+  [m^3/s], ``max_power`` [W], ``lag``, ``sample_interval``, ``delay_samples`` and every law's gains, e.g.
+  ``controller.damping_gain``): the active tank's pump and law, on a model with a tank, over the model file's
+  [controller] (the defaults without one) as the config's own [controller] table changes it;
 - any other key of the model file's [ship], [tank], [waves] or [simulation] that holds a plain
   number there (after the config's [simulation] is applied), e.g. ``ship.roll_damping_ratio``.
+
+A config may also hold a [controller] table: its keys replace those of the model file's [controller] (the
+law and pump every task starts from). An active tank (any task's law other than passive) is mapped in the
+time domain only: the closed-loop Floquet map is another change.
 """
 
 import copy
@@ -36,13 +45,14 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from shiproll.descriptions.controller import CONTROLLER_KEYS, LAWS
 from shiproll.descriptions.coupled import HULL_KINDS, TANK_KINDS, HullModelShip, MathieuRoll, ModelFile, model_from_mapping, parse_axis
 from shiproll.descriptions.files import read_toml
 from shiproll.descriptions.irregular_sweep import IrregularSweep, irregular_from
 from shiproll.descriptions.ship import RollShip
 from shiproll.errors import ShiprollInputError
 
-TOP_KEYS = {"preset", "model", "sweep", "grid", "map", "simulation", "irregular"}
+TOP_KEYS = {"preset", "model", "sweep", "grid", "map", "simulation", "irregular", "controller"}
 GRID_KEYS = {"frequency_ratio", "wave_amplitude"}
 MAP_KEYS = {"method"}
 METHODS = ("time-domain", "floquet", "irregular")
@@ -50,6 +60,10 @@ IRREGULAR = "irregular"  # the method whose tasks are irregular-sea runs, not ma
 TANK_DESIGN_KEYS = {"tank.tuning": "tuning_ratio", "tank.mass_ratio": "mass_ratio", "tank.damping": "damping_ratio"}
 GM_KEY, FROUDE_KEY, TANK_PRESENT_KEY = "ship.gm", "waves.froude_number", "tank.present"
 SPECIAL_KEYS = (GM_KEY, FROUDE_KEY, *TANK_DESIGN_KEYS, TANK_PRESENT_KEY)
+CONTROLLER_SECTION = "controller"
+LAW_KEY = "controller.law"  # the one key whose values are names, not numbers
+# every key of a [controller] table, the law first
+CONTROLLER_SWEEP_KEYS = (LAW_KEY, *(f"{CONTROLLER_SECTION}.{k}" for k in sorted(CONTROLLER_KEYS - {"law"})))
 GENERIC_SECTIONS = ("ship", "tank", "waves", "simulation")
 # the bounds of the special keys: (lower, lower inclusive, upper, upper inclusive, in words)
 _BOUNDS = {GM_KEY: (0.0, False, math.inf, False, "> 0 m"),
@@ -163,7 +177,7 @@ def sweepable_keys(model_data: dict) -> list[str]:
     keys = [GM_KEY, FROUDE_KEY]
     kind = model_data.get("model", {}).get("kind")
     if kind in TANK_KINDS:
-        keys += [*TANK_DESIGN_KEYS, TANK_PRESENT_KEY]
+        keys += [*TANK_DESIGN_KEYS, TANK_PRESENT_KEY, *CONTROLLER_SWEEP_KEYS]
     for section in GENERIC_SECTIONS:
         table = model_data.get(section, {})
         if isinstance(table, dict):
@@ -202,6 +216,8 @@ def _model_source(data: dict, path: Path) -> tuple[str, Path]:
 
 def _values(key: str, raw, path: Path) -> tuple:
     where = f"{path} [sweep] {key!r}"
+    if key == LAW_KEY:
+        return _laws(raw, where)
     if not isinstance(raw, list) or not raw:
         raise ShiprollInputError(f"{where}: expected a non-empty list of numbers, received {raw!r}")
     for v in raw:
@@ -219,6 +235,26 @@ def _values(key: str, raw, path: Path) -> tuple:
             if not ((v >= lo if lo_in else v > lo) and (v <= hi if hi_in else v < hi)):
                 raise ShiprollInputError(f"{where}: expected {words}, received {v!r}")
     return tuple(raw)
+
+
+def _laws(raw, where: str) -> tuple:
+    """The values of ``controller.law``: distinct law names."""
+    if not isinstance(raw, list) or not raw or not all(isinstance(v, str) for v in raw):
+        raise ShiprollInputError(f"{where}: expected a non-empty list of law names {list(LAWS)}, received {raw!r}")
+    for v in raw:
+        if v not in LAWS:
+            raise ShiprollInputError(f"{where}: expected law names from {list(LAWS)}, received {v!r}")
+    if len(set(raw)) != len(raw):
+        raise ShiprollInputError(f"{where}: expected distinct laws (they label the store), received {raw!r}")
+    return tuple(raw)
+
+
+def _active_somewhere(base: ModelFile, parameters) -> bool:
+    """Whether a task of the sweep has an active tank: the base model's controller, or a swept law."""
+    laws = dict(parameters).get(LAW_KEY)
+    if laws is not None:
+        return any(law != "passive" for law in laws)
+    return base.tank is not None and base.tank.active
 
 
 def load_sweep_config(path) -> SweepConfig:
@@ -257,6 +293,11 @@ def sweep_config_from(data: dict, path: Path, default_method: str = "time-domain
     if not isinstance(simulation, dict):
         raise ShiprollInputError(f"{path}: [simulation]: expected a table, received {simulation!r}")
     model_data.setdefault("simulation", {}).update(simulation)
+    controller = data.get(CONTROLLER_SECTION)
+    if controller is not None:
+        if not isinstance(controller, dict):
+            raise ShiprollInputError(f"{path}: [controller]: expected a table, received {controller!r}")
+        model_data.setdefault(CONTROLLER_SECTION, {}).update(controller)
     try:
         base = model_from_mapping(model_data, model_path)
     except ShiprollInputError as exc:
@@ -283,6 +324,10 @@ def sweep_config_from(data: dict, path: Path, default_method: str = "time-domain
             raise ShiprollInputError(f"{path} [sweep]: unknown key {key!r}{why}; expected one of {allowed}")
         values = _values(key, raw, path)
         parameters.append((key, values))
+    if method == "floquet" and _active_somewhere(base, parameters):
+        raise ShiprollInputError(f"{path} [map] method: \"floquet\" maps a passive tank only (the closed-loop Floquet "
+                                 f"map of an active tank is built by another change); give method = \"time-domain\" "
+                                 f"for the [controller] law or the swept controller.law")
     config = SweepConfig(path, path.read_text(), source, model_path, model_data, tuple(parameters), method,
                          _hull_text(base, model_data, model_path), _hydrodynamics_sha256(base), irregular)
     for key, values in parameters:
@@ -318,5 +363,5 @@ def _hydrodynamics_sha256(base: ModelFile) -> str:
     return hashlib.sha256(Path(table).read_bytes()).hexdigest()
 
 
-__all__ = ["FROUDE_KEY", "GM_KEY", "IRREGULAR", "METHODS", "SPECIAL_KEYS", "SweepConfig", "TANK_DESIGN_KEYS", "TANK_PRESENT_KEY",
+__all__ = ["CONTROLLER_SWEEP_KEYS", "FROUDE_KEY", "GM_KEY", "IRREGULAR", "LAW_KEY", "METHODS", "SPECIAL_KEYS", "SweepConfig", "TANK_DESIGN_KEYS", "TANK_PRESENT_KEY",
            "load_sweep_config", "sweep_config_from", "sweepable_keys"]

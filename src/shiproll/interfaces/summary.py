@@ -58,14 +58,13 @@ def units_of(ds, variables=None) -> dict:
 
 
 # an active tank's numbers (shiproll.studies.coupled.PUMP_VARIABLES): name -> (the summary's name for one run, for
-# many cells or realizations, scale to the summary's unit, the reduction over many); the pressure in kPa, the power
-# in kW, the energy per hour in kW h as the study gives it
-PUMP_SUMMARY = {"pump_pressure_max": ("pump_pressure_max_kpa", "pump_pressure_max_kpa", 1e-3, np.max),
-                "pump_flow_max": ("pump_flow_max", "pump_flow_max", 1.0, np.max),
-                "pump_power_max": ("pump_power_max_kw", "pump_power_max_kw", 1e-3, np.max),
-                "pump_energy_per_hour": ("pump_energy_per_hour_kwh", "pump_energy_per_hour_mean_kwh", 1.0, np.mean),
-                "pump_saturated_fraction": ("pump_saturated_fraction", "pump_saturated_fraction_mean", 1.0, np.mean)}
-STABLE, UNSTABLE = 0, 1  # shiproll.studies.coupled's states of a map cell that ran its record window
+# many cells or realizations, scale to the summary's unit); the pressure in kPa, the power in kW, the energy per hour
+# in kW h as the study gives it
+PUMP_SUMMARY = {"pump_pressure_max": ("pump_pressure_max_kpa", "pump_pressure_max_kpa", 1e-3),
+                "pump_flow_max": ("pump_flow_max", "pump_flow_max", 1.0),
+                "pump_power_max": ("pump_power_max_kw", "pump_power_max_kw", 1e-3),
+                "pump_energy_per_hour": ("pump_energy_per_hour_kwh", "pump_energy_per_hour_mean_kwh", 1.0),
+                "pump_saturated_fraction": ("pump_saturated_fraction", "pump_saturated_fraction_mean", 1.0)}
 
 
 def _finite_or_none(value):
@@ -73,30 +72,26 @@ def _finite_or_none(value):
     return value if np.isfinite(value) else None
 
 
-def pump_summary(ds, over: str = "cells") -> dict:
+def pump_summary(ds, over: str | None = None) -> dict:
     """The tank's controller (attr ``controller``: a law, "passive", or "none" without a tank) and, where the
     Dataset has an active tank's numbers (``shiproll.studies.coupled.PUMP_VARIABLES``), the pump's largest pressure
     [kPa], flow [m^3/s] and power [kW], its energy per hour [kW h] and saturated share: a run's attributes as they
-    are; variables over many cells (a map) or realizations (``over`` names them) the largest pressure, flow and
-    power and the mean energy per hour and saturated share (``*_mean``) over those with a finite record, a map's
-    only over its stable and unstable cells (a capsized or failed cell's record is not the pump's steady work);
-    ``pump_over`` says which. Nothing of the pump where the Dataset has none (a passive tank, no tank)."""
+    are; variables over a map's cells or many realizations the largest pressure, flow and power and the mean
+    energy per hour and saturated share (``*_mean``), as ``shiproll.studies.pump.pump_over_cells`` takes them (a
+    map's over its stable and unstable cells), with ``pump_over`` saying over what (``over`` names realizations).
+    Nothing of the pump where the Dataset has none (a passive tank, no tank)."""
+    from shiproll.studies.pump import CELLS, has_pump, pump_over_cells, steady_cells
+
     out = {} if "controller" not in ds.attrs else {"controller": str(ds.attrs["controller"])}
     if all(name in ds.attrs for name in PUMP_SUMMARY):
-        out.update({one: _finite_or_none(ds.attrs[name] * scale) for name, (one, _, scale, _) in PUMP_SUMMARY.items()})
+        out.update({one: _finite_or_none(ds.attrs[name] * scale) for name, (one, _, scale) in PUMP_SUMMARY.items()})
         return out
-    if not all(name in ds.data_vars for name in PUMP_SUMMARY):
+    if not has_pump(ds):
         return out
-    keep = np.isfinite(ds["pump_power_max"].values)
-    if "state" in ds.data_vars and ds["state"].dims == ds["pump_power_max"].dims:
-        keep &= np.isin(ds["state"].values, (STABLE, UNSTABLE))
-        over = f"stable and unstable {over} (capsized and failed left out)"
-    for name, (_, many, scale, reduce) in PUMP_SUMMARY.items():
-        values = ds[name].values[keep]
-        values = values[np.isfinite(values)]
-        out[many] = _finite_or_none(reduce(values) * scale) if values.size else None
+    numbers = pump_over_cells(ds)
+    out.update({many: _finite_or_none(numbers[name] * scale) for name, (_, many, scale) in PUMP_SUMMARY.items()})
     out["pump_over"] = (f"largest pressure, flow and power, mean energy per hour and saturated share over the "
-                        f"{int(keep.sum())} {over}")
+                        f"{int(steady_cells(ds).sum())} {over or CELLS}")
     return out
 
 

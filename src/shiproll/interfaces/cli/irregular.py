@@ -368,21 +368,16 @@ def irregular_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_d
     _emit(summary, as_json, _irregular_lines(summary, labels))
 
 
-def _has_pump(ds) -> bool:
-    from shiproll.interfaces.summary import PUMP_SUMMARY
-
-    return all(name in ds.data_vars for name in PUMP_SUMMARY)
-
-
 def _pump_of(ds, label) -> dict:
     """The controller and the pump's numbers of the tank label ``label`` (``interfaces.summary.pump_summary``) where
     the study's Dataset has them (an active tank): the largest over its realizations (and a map's cells), the mean
     energy per hour and saturated share; ``label`` None: the controller alone."""
     from shiproll.interfaces.summary import pump_summary
+    from shiproll.studies.pump import has_pump
 
-    if label is None or not _has_pump(ds):
+    if label is None or not has_pump(ds):
         return {k: v for k, v in pump_summary(ds).items() if k == "controller"}
-    return pump_summary(ds.sel(tank=label), "realizations")
+    return pump_summary(ds.sel(tank=label), "realizations with a record")
 
 
 def _froude_number(model, froude_number, speed_kn) -> float:
@@ -501,6 +496,7 @@ def irregular_map_command(config, preset, tank, tank_tuning, tank_mass_ratio, ta
 
     from shiproll.interfaces.summary import irregular_map_summary
     from shiproll.studies.coupled_design import tank_design
+    from shiproll.studies.pump import has_pump
 
     model, room = _prepare(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, heading_deg,
                            initial_heel_deg, capsize_angle_deg, controller,
@@ -545,7 +541,7 @@ def irregular_map_command(config, preset, tank, tank_tuning, tank_mass_ratio, ta
                "steepness_limit": "DNV-RP-C205 section 3.5.5.4: H_s / lambda_p <= 1/15 up to T_p = 8 s, 1/25 from 15 s",
                **irregular_map_summary(ds), **tank_design(model, room),
                **_pump_of(ds, None),
-               **({"pump": {label: _pump_of(ds, label) for label in ds["tank"].values.tolist()}} if _has_pump(ds) else {}),
+               **({"pump": {label: _pump_of(ds, label) for label in ds["tank"].values.tolist()}} if has_pump(ds) else {}),
                "out": str(out) if out else None, "plot": str(plot) if plot else None}
     _emit(summary, as_json, _map_lines(summary, period_name, np))
 
