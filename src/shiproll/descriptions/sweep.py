@@ -249,7 +249,7 @@ def _laws(raw, where: str) -> tuple:
     return tuple(raw)
 
 
-def _active_somewhere(base: ModelFile, parameters) -> bool:
+def active_somewhere(base: ModelFile, parameters) -> bool:
     """Whether a task of the sweep has an active tank: the base model's controller, or a swept law."""
     laws = dict(parameters).get(LAW_KEY)
     if laws is not None:
@@ -324,7 +324,7 @@ def sweep_config_from(data: dict, path: Path, default_method: str = "time-domain
             raise ShiprollInputError(f"{path} [sweep]: unknown key {key!r}{why}; expected one of {allowed}")
         values = _values(key, raw, path)
         parameters.append((key, values))
-    if method == "floquet" and _active_somewhere(base, parameters):
+    if method == "floquet" and active_somewhere(base, parameters):
         raise ShiprollInputError(f"{path} [map] method: \"floquet\" maps a passive tank only (the closed-loop Floquet "
                                  f"map of an active tank is built by another change); give method = \"time-domain\" "
                                  f"for the [controller] law or the swept controller.law")
@@ -363,5 +363,5 @@ def _hydrodynamics_sha256(base: ModelFile) -> str:
     return hashlib.sha256(Path(table).read_bytes()).hexdigest()
 
 
-__all__ = ["CONTROLLER_SWEEP_KEYS", "FROUDE_KEY", "GM_KEY", "IRREGULAR", "LAW_KEY", "METHODS", "SPECIAL_KEYS", "SweepConfig", "TANK_DESIGN_KEYS", "TANK_PRESENT_KEY",
+__all__ = ["CONTROLLER_SWEEP_KEYS", "active_somewhere", "FROUDE_KEY", "GM_KEY", "IRREGULAR", "LAW_KEY", "METHODS", "SPECIAL_KEYS", "SweepConfig", "TANK_DESIGN_KEYS", "TANK_PRESENT_KEY",
            "load_sweep_config", "sweep_config_from", "sweepable_keys"]

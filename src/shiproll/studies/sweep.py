@@ -49,14 +49,17 @@ import xarray as xr
 
 from shiproll import __version__
 from shiproll.descriptions.coupled import HULL_KINDS, TANK_KINDS, ModelFile
-from shiproll.descriptions.sweep import GM_KEY, IRREGULAR, TANK_DESIGN_KEYS, TANK_PRESENT_KEY, SweepConfig
+from shiproll.descriptions.sweep import (GM_KEY, IRREGULAR, TANK_DESIGN_KEYS, TANK_PRESENT_KEY, SweepConfig,
+                                        active_somewhere)
 from shiproll.descriptions.tank import check_tank_fits, check_tank_mass
 from shiproll.errors import ShiprollInputError, warn
 from shiproll.models.hydrostatics import hydrostatics
 from shiproll.solvers.exceedance import scatter_weighted
-from shiproll.studies.coupled import STATE_NAMES, UNSTABLE_AREA_DEFINITION, hydrodynamic_table, resolve_model, stability_map
+from shiproll.studies.coupled import (PUMP_VARIABLES, STATE_NAMES, UNSTABLE_AREA_DEFINITION, hydrodynamic_table,
+                                      resolve_model, stability_map)
 from shiproll.studies.coupled_design import resolved_with, ship_room, tank_design, with_tank_design, without_tank
 from shiproll.studies.provenance import coordinate, library_versions
+from shiproll.studies.pump import pump_over_cells
 
 STORE_KIND = "shiproll sweep"
 MAP_DIMS = ("wave_amplitude", "frequency_ratio")
@@ -112,6 +115,18 @@ _IRREGULAR_TASK = {
     "weighted_capsize_probability": ("f8", "sum_i w_i of the sea states' capsize probabilities", "1"),
     "failed_fraction": ("f8", "share of the task's realizations that failed numerically (no trial)", "1"),
 }
+# an active tank's numbers per task (``shiproll.studies.pump``: over the map's stable and unstable cells), NaN where the
+# task's tank is passive or absent; in a store whose sweep has an active tank in some task (``_active``)
+PUMP_TASK_VARIABLES = {
+    "largest_pump_power": ("f8", "largest pump power |dp Q| over the map's stable and unstable cells (NaN: no active "
+                                 "tank)", "W"),
+    "mean_pump_energy_per_hour": ("f8", "mean over the map's stable and unstable cells of the energy the pump draws per "
+                                        "hour (NaN: no active tank)", "kW h"),
+    "mean_pump_saturated_fraction": ("f8", "mean over the map's stable and unstable cells of the share of steps at "
+                                           "which a pump limit cut the pressure (NaN: no active tank)", "1"),
+}
+# the map variables of the pump (``studies.coupled.PUMP_VARIABLES``) in the store's form
+_PUMP_MAP = {name: ("f8", text, units) for name, (units, text) in PUMP_VARIABLES.items()}
 TASK_VARIABLES = {
     **_FEASIBLE,
     "unstable_area": ("f8", UNSTABLE_AREA_DEFINITION, "m"),
@@ -141,9 +156,17 @@ IRREGULAR_TASK_VARIABLES = {**_FEASIBLE, **_IRREGULAR_TASK, **{k: TASK_VARIABLES
 
 
 def task_variables(config: SweepConfig) -> dict:
-    """The one-number-per-task variables of the config's method: :data:`TASK_VARIABLES` for the maps,
-    :data:`IRREGULAR_TASK_VARIABLES` for irregular seas."""
-    return IRREGULAR_TASK_VARIABLES if config.method == IRREGULAR else TASK_VARIABLES
+    """The one-number-per-task variables of the config's method: :data:`TASK_VARIABLES` for the maps (with
+    :data:`PUMP_TASK_VARIABLES` where a task has an active tank), :data:`IRREGULAR_TASK_VARIABLES` for irregular
+    seas."""
+    if config.method == IRREGULAR:
+        return IRREGULAR_TASK_VARIABLES
+    return {**TASK_VARIABLES, **PUMP_TASK_VARIABLES} if _active(config) else TASK_VARIABLES
+
+
+def _active(config: SweepConfig) -> bool:
+    """Whether some task of the sweep has an active tank (its maps then have the pump's variables)."""
+    return active_somewhere(_base_model(config), config.parameters)
 
 
 def _fill(name: str, dtype: str):
@@ -165,7 +188,7 @@ class SweepTask:
 
     @property
     def label(self) -> str:
-        return ", ".join(f"{k} = {v:g}" for k, v in self.values)
+        return ", ".join(f"{k} = {v}" if isinstance(v, str) else f"{k} = {v:g}" for k, v in self.values)
 
 
 def sweep_tasks(config: SweepConfig) -> list[SweepTask]:
@@ -228,6 +251,8 @@ def _map_variables(config: SweepConfig) -> dict:
         del out["outside_fit_box"]
     if base.kind not in TANK_KINDS:
         del out["tank_beyond_model"]
+    if _active(config):
+        out.update(_PUMP_MAP)
     return out
 
 
@@ -388,6 +413,8 @@ def evaluate_task(config: SweepConfig, task: SweepTask) -> xr.Dataset:
                                                      "failed_fraction")},
                         **{k: ds.attrs.get(k, math.nan) for k in ("largest_growth_rate", "mean_growth_rate",
                                                                   "integrated_fraction")}}
+            if _active(config):
+                measures.update(_pump_numbers(ds))
     except ShiprollInputError as exc:
         ds = _filled(config, variables)
         ds["feasible"] = ((), np.int8(0))
@@ -410,6 +437,16 @@ def evaluate_task(config: SweepConfig, task: SweepTask) -> xr.Dataset:
     for name, value in numbers.items():
         out[name] = ((), np.asarray(value, dtype=numbers_of[name][0]))
     return out
+
+
+def _pump_numbers(ds: xr.Dataset) -> dict:
+    """A map's :data:`PUMP_TASK_VARIABLES`: its pump over its stable and unstable cells (NaN without an active
+    tank: the map has no pump)."""
+    if not all(name in ds.data_vars for name in PUMP_VARIABLES):
+        return {name: math.nan for name in PUMP_TASK_VARIABLES}
+    over = pump_over_cells(ds)
+    return {"largest_pump_power": over["pump_power_max"], "mean_pump_energy_per_hour": over["pump_energy_per_hour"],
+            "mean_pump_saturated_fraction": over["pump_saturated_fraction"]}
 
 
 def _filled(config: SweepConfig, variables: dict, lead: tuple = ()) -> xr.Dataset:
@@ -556,7 +593,9 @@ def _template(config: SweepConfig, tasks) -> xr.Dataset:
     for name, (dtype, text, units) in task_variables(config).items():
         ds[name] = (task_dims, np.full(shape, _fill(name, dtype), dtype=dtype), _attrs(text, units))
     for key, values in lead:
-        ds = ds.assign_coords({key: (key, np.asarray(values), {"long_name": f"swept {key}"})})
+        # law names as variable-length strings, which Zarr v3 specifies (fixed-length unicode it does not)
+        labels = np.asarray(values, dtype="T" if isinstance(values[0], str) else None)
+        ds = ds.assign_coords({key: (key, labels, {"long_name": f"swept {key}"})})
     ds["task_index"] = (task_dims, np.arange(len(tasks), dtype=np.int64).reshape(shape),
                         {"long_name": "task number (the order the product runs in)"})
     if "state" in ds:
@@ -774,12 +813,16 @@ def sweep_unstable_areas(config: SweepConfig, tasks=None, *, workers: int | None
                    _attrs(*variables[name][1:])) for name in names}
     coords = {"task": coordinate(np.asarray(index), "task", "task number", "1")}
     for key in {k for t in tasks for k, _ in t.values}:
-        coords[key] = ("task", np.array([dict(t.values).get(key, np.nan) for t in tasks], dtype=float))
+        values = [dict(t.values).get(key, np.nan) for t in tasks]
+        # a law's name labels its tasks ('' where a task has none); numbers are floats (NaN where none)
+        named = any(isinstance(v, str) for v in values)
+        coords[key] = ("task", np.array([v if isinstance(v, str) else "" for v in values]) if named
+                       else np.array(values, dtype=float))
     return xr.Dataset(data, coords=coords, attrs={"sweep_config_digest": config.digest, "method": config.method,
                                                   "gm_convention": GM_CONVENTION})
 
 
-__all__ = ["GM_CONVENTION", "IRREGULAR_TASK_VARIABLES", "STORE_KIND", "SweepTask", "TASK_VARIABLES", "check_breaking",
+__all__ = ["GM_CONVENTION", "IRREGULAR_TASK_VARIABLES", "PUMP_TASK_VARIABLES", "STORE_KIND", "SweepTask", "TASK_VARIABLES", "check_breaking",
            "check_store",
            "done_tasks", "evaluate_task", "grid_of", "irregular_settings", "open_sweep", "run_sweep",
            "shared_hydrodynamics", "sweep_tasks", "sweep_unstable_areas", "task_executor", "task_model",

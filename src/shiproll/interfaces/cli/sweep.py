@@ -48,8 +48,8 @@ def sweep_command(config, out, workers, scheduler, connect_timeout, resume, as_j
     import numpy as np
 
     from shiproll.descriptions.sweep import IRREGULAR, load_sweep_config
-    from shiproll.studies.sweep import (REASON, check_breaking, check_executor_arguments, check_store, run_sweep,
-                                        shared_hydrodynamics, sweep_tasks)
+    from shiproll.studies.sweep import (PUMP_TASK_VARIABLES, REASON, check_breaking, check_executor_arguments,
+                                        check_store, run_sweep, shared_hydrodynamics, sweep_tasks)
 
     spec = load_sweep_config(config)
     check_breaking(spec)
@@ -80,6 +80,8 @@ def sweep_command(config, out, workers, scheduler, connect_timeout, resume, as_j
                ("smallest_exceedance_probability" if spec.method == IRREGULAR else "smallest_unstable_area"): best,
                measure: [None if not (f == 1 and np.isfinite(a)) else float(a) for a, f in zip(values, feasible)],
                "config_digest": spec.digest}
+    pump = {name: ds[name].values.ravel() for name in PUMP_TASK_VARIABLES if name in ds}
+    summary.update({name: [None if not np.isfinite(v) else float(v) for v in column] for name, column in pump.items()})
     what = "irregular-sea tasks" if spec.method == IRREGULAR else "maps"
     lines = [f"{len(tasks)} {what} ({len(timings)} computed now) of {', '.join(spec.keys)} in {out}"]
     if spec.method == IRREGULAR:
@@ -94,5 +96,10 @@ def sweep_command(config, out, workers, scheduler, connect_timeout, resume, as_j
                      f"to {summary['weighted_exceedance_high'][i]:.3g}) at {tasks[i].label}")
     elif best is not None:
         lines.append("smallest unstable area {:.4g} m at {}".format(best["unstable_area"], tasks[best["task"]].label))
+    if pump:
+        power = pump["largest_pump_power"]
+        lines += [f"largest pump power {power[t.index] / 1000:.4g} kW, mean energy "
+                  f"{pump['mean_pump_energy_per_hour'][t.index]:.4g} kW h per hour at {t.label}"
+                  for t in tasks if np.isfinite(power[t.index])]
     lines += [f"infeasible: {label}: {why[label]}" for label in infeasible]
     _emit(summary, as_json, lines)
