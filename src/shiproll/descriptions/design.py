@@ -30,8 +30,17 @@ objective = "mean_unstable_area"   or "max_unstable_area": the unstable area ove
                               the exposure [-] (docs/theory.md eq. 14.26)
 points = 5                    grid points per parameter of the coarse grid (>= 2)
 refine = 1                    refinement rounds around the best design (>= 0)
+"controller.damping_gain" = [0.0, 2.0e6]   an active tank's gain (of the law in use) or pump limit
+                              (max_pressure, max_flow, max_power) searched within [lo, hi] beside the tank's
+                              parameters, any number of them (or as a table: controller = {damping_gain = [...]})
+max_pump_power = 2000.0       [W] the power limit: a design whose maps' largest pump power (over their stable
+                              and unstable cells, at any speed) exceeds it is infeasible (recorded with its
+                              numbers, not ranked); an active tank only
+[controller]                  the active tank's law, pump and gains every design starts from (its keys replace
+                              those of the model file's [controller]; ``shiproll.descriptions.controller``)
 
-A bound [lo, hi] with lo = hi fixes that parameter. The deadweight limit is a fluid-mass ratio
+A bound [lo, hi] with lo = hi fixes that parameter. An active tank is mapped in the time domain ([map] method =
+"time-domain"): the closed-loop Floquet map is another change. The deadweight limit is a fluid-mass ratio
 (not tonnes) because the designs are stated in fluid-mass ratio; ``shiproll design`` prints the
 fluid mass in tonnes beside it.
 """
@@ -42,13 +51,23 @@ from pathlib import Path
 
 import numpy as np
 
+from shiproll.descriptions.controller import GAINS
 from shiproll.descriptions.coupled import TANK_KINDS
 from shiproll.descriptions.files import read_toml
 from shiproll.descriptions.sweep import FROUDE_KEY, IRREGULAR, SweepConfig, sweep_config_from
 from shiproll.errors import ShiprollInputError
 
-TOP_KEYS = {"preset", "model", "grid", "map", "simulation", "design", "irregular"}
-DESIGN_KEYS = {"tuning", "mass_ratio", "damping", "max_mass_ratio", "froude_numbers", "objective", "points", "refine"}
+TOP_KEYS = {"preset", "model", "grid", "map", "simulation", "design", "irregular", "controller"}
+DESIGN_KEYS = {"tuning", "mass_ratio", "damping", "max_mass_ratio", "froude_numbers", "objective", "points", "refine",
+               "max_pump_power"}
+# an active tank's numbers a design may search: the pump's limits and every law's gains (the law in use takes its own)
+PUMP_LIMITS = ("max_pressure", "max_flow", "max_power")
+CONTROLLER_PREFIX = "controller."
+# their units, for the design's variables
+CONTROLLER_UNITS = {"max_pressure": "Pa", "max_flow": "m3 s-1", "max_power": "W", "gain": "s", "level_gain": "Pa/rad",
+                    "level_rate_gain": "Pa s/rad", "damping_gain": "N m s/rad", "parametric_bound": "N m/rad",
+                    "boundary_layer": "rad/s", "tracking_frequency": "rad/s", "tracking_damping": "1",
+                    "tuning_ratio": "1", "smoothing": "1", "dead_band_deg": "deg"}
 OBJECTIVES = ("mean_unstable_area", "max_unstable_area", "largest_growth_rate", "mean_exceedance_probability",
               "largest_exceedance_probability")
 IRREGULAR_OBJECTIVES = OBJECTIVES[3:]  # the objectives of sweep method "irregular", and its only ones
@@ -98,13 +117,26 @@ class DesignConfig:
     objective: str = OBJECTIVES[0]
     points: int = 5
     refine: int = 1
+    controller_bounds: tuple = ()
+    max_pump_power: float | None = None
 
     @property
     def path(self) -> Path:
         return self.sweep.path
 
+    @property
+    def names(self) -> tuple[str, ...]:
+        """A design's parameters in the order of its values: tuning, mass_ratio, damping, then the controller's
+        searched keys (``controller.KEY``)."""
+        return (*PARAMETERS, *(key for key, _ in self.controller_bounds))
+
+    @staticmethod
+    def sweep_key(name: str) -> str:
+        """The sweep key that sets a design parameter (``tuning`` -> ``tank.tuning``; a controller key is its own)."""
+        return name if name.startswith(CONTROLLER_PREFIX) else PARAMETERS[name][0]
+
     def bound(self, name: str) -> tuple[float, float]:
-        return dict(self.bounds)[name]
+        return dict((*self.bounds, *self.controller_bounds))[name]
 
     def coarse_values(self, name: str) -> tuple[float, ...]:
         """The coarse grid of one parameter: ``points`` values from lo to hi (one if lo = hi)."""
@@ -152,6 +184,57 @@ def _speeds(raw, where: str) -> tuple[float, ...]:
     return tuple(float(v) for v in raw)
 
 
+def _controller_bound_tables(table: dict, where: str) -> dict:
+    """{"controller.KEY": raw bound} of a [design] table: quoted dotted keys, or the table that unquoted dotted keys
+    (``controller.gain = [...]``) or ``controller = {...}`` make."""
+    out = {key: table.pop(key) for key in [k for k in table if k.startswith(CONTROLLER_PREFIX)]}
+    nested = table.pop("controller", None)
+    if nested is not None:
+        if not isinstance(nested, dict):
+            raise ShiprollInputError(f"{where} controller: expected a table of bounds [lo, hi] of the controller's "
+                                     f"gains or pump limits, received {nested!r}")
+        out.update({f"{CONTROLLER_PREFIX}{k}": v for k, v in nested.items()})
+    return out
+
+
+def _controller_bounds(raw: dict, controller, where: str) -> tuple:
+    """The searched controller keys and their (lo, hi), checked against the model's controller: its law's own gains
+    or the pump's limits, each bound a value the controller takes."""
+    if not raw:
+        return ()
+    if controller is None or not controller.active:
+        law = "passive" if controller is None else controller.law
+        raise ShiprollInputError(f"{where} {next(iter(raw))}: expected an active controller to search ([controller] "
+                                 f"law = \"roll-rate\", \"lyapunov\" or \"tuning\"), received law {law!r}")
+    searchable = (*PUMP_LIMITS, *GAINS[controller.law])
+    out = []
+    for key, value in raw.items():
+        name = key[len(CONTROLLER_PREFIX):]
+        if name not in searchable:
+            raise ShiprollInputError(f"{where} {key}: expected a gain of the {controller.law} law or a pump limit, one "
+                                     f"of {[CONTROLLER_PREFIX + k for k in searchable]}")
+        if not (isinstance(value, list) and len(value) == 2 and all(_number(v) for v in value)):
+            raise ShiprollInputError(f"{where} {key}: expected [lo, hi], two finite numbers, received {value!r}")
+        if value[0] > value[1]:
+            raise ShiprollInputError(f"{where} {key}: expected lo <= hi, received {value!r}")
+        for v in value:  # the controller's own checks, named by the design key
+            controller.with_values(source=f"{where} {key}", **{name: v})
+        out.append((key, (float(value[0]), float(value[1]))))
+    return tuple(out)
+
+
+def _max_pump_power(raw, controller, where: str) -> float | None:
+    if raw is None:
+        return None
+    if not (_number(raw) and raw > 0):
+        raise ShiprollInputError(f"{where} max_pump_power: expected a power > 0 W, received {raw!r}")
+    if controller is None or not controller.active:
+        raise ShiprollInputError(f"{where} max_pump_power: expected an active controller for the pump ([controller] "
+                                 f"law = \"roll-rate\", \"lyapunov\" or \"tuning\"), received law "
+                                 f"{'passive' if controller is None else controller.law!r}")
+    return float(raw)
+
+
 def load_design_config(path) -> DesignConfig:
     """Read and validate a design search config (module docstring)."""
     path = Path(path)
@@ -164,6 +247,7 @@ def load_design_config(path) -> DesignConfig:
     if not isinstance(table, dict):
         raise ShiprollInputError(f"{where}: expected a table with the bounds tuning, mass_ratio, damping, received "
                                  f"{'none' if table is None else repr(table)}")
+    controller_raw = _controller_bound_tables(table, where)
     unknown = sorted(set(table) - DESIGN_KEYS)
     if unknown:
         raise ShiprollInputError(f"{where}: unknown key {unknown[0]!r}; expected one of {sorted(DESIGN_KEYS)}")
@@ -201,9 +285,12 @@ def load_design_config(path) -> DesignConfig:
         raise ShiprollInputError(f"{where} objective: expected {expected}, received objective {objective!r} with method "
                                  f"{model.method!r}")
     speeds = speeds or (float(base.encounter.froude_number),)
-    config = DesignConfig(model, bounds, float(limit), speeds, objective, points, refine)
-    coarse = tuple((PARAMETERS[name][0], config.coarse_values(name)) for name in PARAMETERS)
+    controller = base.tank.controller
+    config = DesignConfig(model, bounds, float(limit), speeds, objective, points, refine,
+                          _controller_bounds(controller_raw, controller, where),
+                          _max_pump_power(table.get("max_pump_power"), controller, where))
+    coarse = tuple((config.sweep_key(name), config.coarse_values(name)) for name in config.names)
     return replace(config, sweep=replace(model, parameters=(*coarse, (FROUDE_KEY, speeds))))
 
 
-__all__ = ["DesignConfig", "IRREGULAR_OBJECTIVES", "OBJECTIVES", "OBJECTIVE_UNITS", "PARAMETERS", "load_design_config", "tidy"]
+__all__ = ["CONTROLLER_PREFIX", "CONTROLLER_UNITS", "DesignConfig", "IRREGULAR_OBJECTIVES", "OBJECTIVES", "OBJECTIVE_UNITS", "PARAMETERS", "load_design_config", "tidy"]

@@ -42,13 +42,14 @@ unstable area is a step function of the design on a finite map grid).
 """
 
 import itertools
+import json
 import math
 from contextlib import nullcontext
 
 import numpy as np
 import xarray as xr
 
-from shiproll.descriptions.design import OBJECTIVE_UNITS, PARAMETERS, DesignConfig, tidy
+from shiproll.descriptions.design import CONTROLLER_PREFIX, CONTROLLER_UNITS, OBJECTIVE_UNITS, DesignConfig, tidy
 from shiproll.descriptions.sweep import FROUDE_KEY, IRREGULAR, TANK_PRESENT_KEY
 from shiproll.errors import warn
 from shiproll.studies.coupled_design import ship_room
@@ -56,9 +57,8 @@ from shiproll.studies.provenance import coordinate, provenance
 from shiproll.studies.sweep import (CONNECT_TIMEOUT, SweepTask, check_breaking, grid_of, sweep_unstable_areas, task_executor,
                                     task_model)
 
-EVALUATED, DOES_NOT_FIT, OVER_DEADWEIGHT = 0, 1, 2
-STATUS_MEANINGS = "evaluated tank_does_not_fit over_deadweight_limit"
-NAMES = tuple(PARAMETERS)  # tuning, mass_ratio, damping: the order of a design's values
+EVALUATED, DOES_NOT_FIT, OVER_DEADWEIGHT, OVER_POWER = 0, 1, 2, 3
+STATUS_MEANINGS = "evaluated tank_does_not_fit over_deadweight_limit over_pump_power_limit"
 TANK_DIMENSIONS = {"length": "tank length (fore and aft)", "duct_width": "duct width (its centreline length)",
                    "duct_height": "duct height", "reservoir_width": "reservoir width",
                    "reservoir_height": "reservoir height", "fluid_height": "fluid height at rest in the reservoirs",
@@ -66,16 +66,16 @@ TANK_DIMENSIONS = {"length": "tank length (fore and aft)", "duct_width": "duct w
 
 
 def coarse_designs(config: DesignConfig) -> list[tuple]:
-    """The coarse grid: every (tuning, mass ratio, damping) of the parameters' coarse values, the
-    last fastest."""
-    return list(itertools.product(*(config.coarse_values(n) for n in NAMES)))
+    """The coarse grid: every (tuning, mass ratio, damping, the controller's searched keys) of the parameters'
+    coarse values, the last fastest."""
+    return list(itertools.product(*(config.coarse_values(n) for n in config.names)))
 
 
 def refined_designs(config: DesignConfig, best: tuple, level: int) -> list[tuple]:
     """Refinement round ``level`` (1, 2, ...): the best design and its neighbours at the coarse
     spacing / 2^level along each parameter, those outside the bounds dropped."""
     axes = []
-    for name, centre in zip(NAMES, best):
+    for name, centre in zip(config.names, best):
         lo, hi = config.bound(name)
         step = config.spacing(name) / 2 ** level
         axes.append([tidy(v) for v in (centre - step, centre, centre + step) if lo <= tidy(v) <= hi] if step else [centre])
@@ -140,9 +140,30 @@ IRREGULAR_MEASURES = {
 }
 
 
+# an active tank's per-speed measures (the sweep's PUMP_TASK_VARIABLES), beside the map's
+PUMP_MEASURES = {
+    "pump_power": ("largest_pump_power", "largest_pump_power",
+                   "largest pump power of the design's map (its stable and unstable cells; NaN: no active tank)", "W",
+                   "largest pump power without tank (none: NaN)", "largest pump power with the best design"),
+    "pump_energy": ("mean_pump_energy_per_hour", "mean_pump_energy_per_hour",
+                    "mean over the design's map (its stable and unstable cells) of the pump's energy per hour", "kW h",
+                    "the pump's energy per hour without tank (none: NaN)", "the pump's energy per hour with the best "
+                                                                           "design"),
+}
+
+
+def is_active(config: DesignConfig) -> bool:
+    """Whether the designs carry an active tank (the model's [controller] law, with the config's)."""
+    tank = config.sweep.base_model().tank
+    return tank is not None and tank.active
+
+
 def measures_of(config: DesignConfig) -> dict:
-    """The per-speed measures of the config's sweep method (:data:`MAP_MEASURES` or :data:`IRREGULAR_MEASURES`)."""
-    return IRREGULAR_MEASURES if config.sweep.method == IRREGULAR else MAP_MEASURES
+    """The per-speed measures of the config's sweep method (:data:`MAP_MEASURES` or :data:`IRREGULAR_MEASURES`), with
+    :data:`PUMP_MEASURES` for an active tank's maps."""
+    if config.sweep.method == IRREGULAR:
+        return IRREGULAR_MEASURES
+    return {**MAP_MEASURES, **PUMP_MEASURES} if is_active(config) else MAP_MEASURES
 
 
 class _Search:
@@ -175,7 +196,8 @@ class _Search:
         new = [d for d in dict.fromkeys(designs) if d not in known]
         speeds = self.config.froude_numbers
         mapped = [d for d in new if d[1] <= self.config.max_mass_ratio]
-        values = [(*zip((PARAMETERS[n][0] for n in NAMES), d), (FROUDE_KEY, fn)) for d in mapped for fn in speeds]
+        keys = [self.config.sweep_key(n) for n in self.config.names]
+        values = [(*zip(keys, d), (FROUDE_KEY, fn)) for d in mapped for fn in speeds]
         measured, feasible = self.maps_of(values, f"design maps, refinement {level}" if level else
                                           "design maps, coarse grid")
         measured = {name: v.reshape(-1, len(speeds)) for name, v in measured.items()}
@@ -185,22 +207,42 @@ class _Search:
             self.designs.append(d)
             self.rounds.append(level)
             evaluated = d in row and (feasible[row[d]] == 1).all()
-            self.status.append(EVALUATED if evaluated else DOES_NOT_FIT if d in row else OVER_DEADWEIGHT)
+            status = EVALUATED if evaluated else DOES_NOT_FIT if d in row else OVER_DEADWEIGHT
+            if evaluated and self._over_power(measured, row[d]):
+                status = OVER_POWER
+            self.status.append(status)
             for name, v in measured.items():
                 self.measures[name].append(v[row[d]] if evaluated else np.full(len(speeds), np.nan))
 
+    def _over_power(self, measured: dict, row: int) -> bool:
+        """Whether a mapped design's pump went beyond the power limit at a speed (its maps' largest pump power)."""
+        limit = self.config.max_pump_power
+        return limit is not None and bool(np.any(measured["pump_power"][row] > limit))
+
     def objectives(self) -> np.ndarray:
+        """Each design's objective; a design over the power limit keeps its own (it is mapped) but is not ranked."""
         measures = self.measures[_measure_of(self.config.objective)]
-        return np.array([_objective(m, self.config.objective) if s == EVALUATED else np.nan
+        return np.array([_objective(m, self.config.objective) if s in (EVALUATED, OVER_POWER) else np.nan
                          for m, s in zip(measures, self.status)])
 
+    def least_power(self) -> float:
+        """The smallest largest pump power of the designs over the power limit [W]."""
+        return min(float(np.nanmax(self.measures["pump_power"][i])) for i, s in enumerate(self.status) if s == OVER_POWER)
+
+    def _energy(self, i: int) -> float:
+        """A design's pump energy per hour, the mean over the speeds (0 without a pump)."""
+        energy = self.measures.get("pump_energy")
+        value = np.nanmean(energy[i]) if energy is not None and np.isfinite(energy[i]).any() else 0.0
+        return float(value)
+
     def best(self) -> int | None:
-        """The best design's number: smallest objective, then fluid mass, then evaluation order."""
+        """The best design's number: smallest objective, then fluid mass, then the pump's energy, then evaluation
+        order."""
         objectives = self.objectives()
         candidates = [i for i, s in enumerate(self.status) if s == EVALUATED and math.isfinite(objectives[i])]
         if not candidates:
             return None
-        return min(candidates, key=lambda i: (objectives[i], self.designs[i][1], i))
+        return min(candidates, key=lambda i: (objectives[i], self.designs[i][1], self._energy(i), i))
 
 
 def design_search(config: DesignConfig, *, workers: int | None = None, scheduler: str | None = None,
@@ -248,10 +290,19 @@ def design_search(config: DesignConfig, *, workers: int | None = None, scheduler
                 break
             search.evaluate(refined_designs(config, search.designs[best], level), level)
     best = search.best()
-    if best is None:
+    if best is None and OVER_POWER in search.status:
+        warn(f"{config.path} [design]: max_pump_power: no design within the bounds stays within the power limit "
+             f"{config.max_pump_power:g} W (the least needed {search.least_power():.4g} W); raise it or search lower "
+             "gains")
+    elif best is None:
         warn(f"{config.path} [design]: no design within the bounds fits the ship under the deadweight limit; "
              "widen the bounds or move the tank")
     return _dataset(config, search, best, no_tank, room)
+
+
+def _controller_variable(key: str) -> str:
+    """The design's variable of a searched controller key: ``controller.damping_gain`` -> ``controller_damping_gain``."""
+    return key.replace(".", "_")
 
 
 def _var(dims, values, long_name: str, units: str, **attrs):
@@ -259,7 +310,8 @@ def _var(dims, values, long_name: str, units: str, **attrs):
 
 
 def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: dict, room) -> xr.Dataset:
-    designs = np.array(search.designs, dtype=float).reshape(-1, 3)
+    names = config.names
+    designs = np.array(search.designs, dtype=float).reshape(-1, len(names))
     displacement = math.nan if room.displacement is None else float(room.displacement)
     objectives = search.objectives()
     status = np.array(search.status, dtype=np.int8)
@@ -279,11 +331,15 @@ def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: d
         "mass_ratio": _var(dims, designs[:, 1], "tank fluid mass / ship displacement", "1"),
         "damping_ratio": _var(dims, designs[:, 2], "tank damping ratio eta_t", "1"),
         "fluid_mass": _var(dims, designs[:, 1] * displacement, "tank fluid mass", "kg"),
-        "status": _var(dims, status, "0 evaluated, 1 the tank does not fit the ship, 2 over the deadweight limit", "1",
-                       flag_values=np.array([EVALUATED, DOES_NOT_FIT, OVER_DEADWEIGHT], dtype=np.int8),
+        "status": _var(dims, status, "0 evaluated, 1 the tank does not fit the ship, 2 over the deadweight limit, "
+                                     "3 over the pump power limit (mapped, not ranked)", "1",
+                       flag_values=np.array([EVALUATED, DOES_NOT_FIT, OVER_DEADWEIGHT, OVER_POWER], dtype=np.int8),
                        flag_meanings=STATUS_MEANINGS),
         "refinement_round": _var(dims, np.array(search.rounds, dtype=np.int64), "0 the coarse grid, n the n-th refinement", "1"),
         "objective": _var(dims, objectives, f"{what} over the speeds", units),
+        **{_controller_variable(key): _var(dims, designs[:, k], f"{key} (a design parameter)",
+                                           CONTROLLER_UNITS[key[len(CONTROLLER_PREFIX):]])
+           for k, key in enumerate(names) if key.startswith(CONTROLLER_PREFIX)},
     }
     for name, (_, variable, text, unit, without, _) in measures.items():
         data[variable] = _var(("design", "froude_number"), measured[name], text, unit)
@@ -294,9 +350,11 @@ def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: d
                "maps_computed": (search.maps, computed, "1"),
                "designs_evaluated": (int((status == EVALUATED).sum()), "designs mapped at every speed", "1"),
                "displacement": (displacement, "ship displacement", "kg"),
-               "max_mass_ratio": (config.max_mass_ratio, "deadweight limit: largest fluid mass / displacement", "1")}
+               "max_mass_ratio": (config.max_mass_ratio, "deadweight limit: largest fluid mass / displacement", "1"),
+               "max_pump_power": (math.nan if config.max_pump_power is None else config.max_pump_power,
+                                  "power limit: largest pump power of a design's maps (NaN: none)", "W")}
     if best is not None:
-        model, _, _, _ = task_model(config.sweep, SweepTask(-1, (), tuple(zip((PARAMETERS[n][0] for n in NAMES),
+        model, _, _, _ = task_model(config.sweep, SweepTask(-1, (), tuple(zip((config.sweep_key(n) for n in names),
                                                                                search.designs[best]))))
         tank = model.tank.tank
         scalars.update({
@@ -312,6 +370,9 @@ def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: d
                                     "objective removed by the best design, against no tank (the area and probability "
                                     "objectives)", "%"),
             **{f"best_tank_{k}": (float(getattr(tank, k)), f"best design: {text}", "m") for k, text in TANK_DIMENSIONS.items()},
+            **{f"best_{_controller_variable(key)}": (designs[best, k], f"best design: {key}",
+                                                     CONTROLLER_UNITS[key[len(CONTROLLER_PREFIX):]])
+               for k, key in enumerate(names) if key.startswith(CONTROLLER_PREFIX)},
         })
     for name, (_, variable, _, unit, _, with_best) in measures.items():
         values = measured[name][best] if best is not None else np.full(len(config.froude_numbers), np.nan)
@@ -335,7 +396,9 @@ def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: d
               "froude_number": coordinate(np.asarray(config.froude_numbers), "froude_number", "Froude number", "1"),
               "front_mass_ratio": coordinate(masses, "front_mass_ratio", "tank fluid mass / ship displacement", "1")}
     sweep = config.sweep
-    inputs = {"config": str(config.path), "model": sweep.source, "bounds": {k: list(v) for k, v in config.bounds},
+    inputs = {"config": str(config.path), "model": sweep.source,
+              "bounds": {k: list(v) for k, v in (*config.bounds, *config.controller_bounds)},
+              "max_pump_power": "none" if config.max_pump_power is None else config.max_pump_power,
               "max_mass_ratio": config.max_mass_ratio, "froude_numbers": list(config.froude_numbers),
               "objective": config.objective, "points": config.points, "refine": config.refine}
     if irregular:
@@ -347,6 +410,8 @@ def _dataset(config: DesignConfig, search: _Search, best: int | None, no_tank: d
     ds = xr.Dataset(data, coords=coords,
                     attrs={**provenance("design_search", inputs, {"method": sweep.method, "model_digest": sweep.digest}),
                            "objective": config.objective, "method": sweep.method,
+                           "controller": config.sweep.base_model().tank.controller.law if is_active(config) else "passive",
+                           "controller_parameters": json.dumps([k for k, _ in config.controller_bounds]),
                            "search": "grid search: the coarse grid, then refinement rounds at half the spacing around "
                                      "the best feasible design; not a global optimiser"})
     return ds
@@ -362,19 +427,24 @@ def design_summary(ds: xr.Dataset) -> dict:
         return None if isinstance(value, float) and not math.isfinite(value) else value
 
     speeds = ds["froude_number"].values.tolist()
+    searched = json.loads(ds.attrs.get("controller_parameters", "[]"))
     best = None
     if "best_design" in ds:
         best = {"design": number("best_design"), "tuning_ratio": number("best_tuning_ratio"),
                 "mass_ratio": number("best_mass_ratio"), "damping_ratio": number("best_damping_ratio"),
                 "fluid_mass": number("best_fluid_mass"), "fluid_mass_t": number("best_fluid_mass") / 1000.0,
                 "objective": number("best_objective"),
-                "tank": {k: number(f"best_tank_{k}") for k in TANK_DIMENSIONS}}
+                "tank": {k: number(f"best_tank_{k}") for k in TANK_DIMENSIONS},
+                **({"controller": {key: number(f"best_{_controller_variable(key)}") for key in searched}}
+                   if searched else {})}
 
     def listed(values):
         return [None if not math.isfinite(v) else float(v) for v in np.asarray(values, dtype=float)]
 
     irregular = ds.attrs["method"] == IRREGULAR
     measures = IRREGULAR_MEASURES if irregular else MAP_MEASURES
+    if f"best_{PUMP_MEASURES['pump_power'][1]}" in ds:  # an active tank's search
+        measures = {**measures, **PUMP_MEASURES}
     headline = measures["probability" if irregular else "area"][1]
     per_speed = [{"froude_number": fn, "reduction": r} for fn, r in zip(speeds, listed(ds[f"{headline}_reduction"]))]
     for _, variable, *_ in measures.values():
@@ -385,9 +455,11 @@ def design_summary(ds: xr.Dataset) -> dict:
                                    listed(ds["front_objective"]), listed(ds["smallest_objective_at_mass"]))]
     status = STATUS_MEANINGS.split()
     per_design = (("exceedance_probability", "capsize_probability") if irregular else
-                  ("unstable_area", "largest_growth_rate"))
+                  ("unstable_area", "largest_growth_rate", *(spec[1] for name, spec in PUMP_MEASURES.items()
+                                                            if name in measures)))
     designs = [{"design": int(i), "tuning_ratio": float(t), "mass_ratio": float(m), "damping_ratio": float(d),
                 "fluid_mass": float(f), "status": status[int(s)], "refinement_round": int(r), "objective": o,
+                **{key: float(ds[_controller_variable(key)].values[k]) for key in searched},
                 **{name: listed(ds[name].values[k]) for name in per_design}}
                for k, (i, t, m, d, f, s, r, o) in enumerate(zip(ds["design"].values, ds["tuning_ratio"].values,
                                                                 ds["mass_ratio"].values, ds["damping_ratio"].values,
@@ -399,11 +471,13 @@ def design_summary(ds: xr.Dataset) -> dict:
             "objective_reduction": number("objective_reduction"),
             "per_speed": per_speed, "trade_off": front, "designs": designs, "maps_computed": number("maps_computed"),
             "designs_evaluated": number("designs_evaluated"), "max_mass_ratio": number("max_mass_ratio"),
+            "controller": ds.attrs.get("controller", "passive"), "max_pump_power": number("max_pump_power"),
             "units": {"fluid_mass": "kg", "fluid_mass_t": "t", "objective": units, "best_objective": units,
                       "no_tank_objective": units, "objective_change": units, "front_objective": units,
                       **{variable: unit for _, variable, _, unit, *_ in measures.values()},
                       "objective_reduction": "%", "reduction": "%", "tank": "m"}}
 
 
-__all__ = ["DOES_NOT_FIT", "EVALUATED", "IRREGULAR_MEASURES", "MAP_MEASURES", "OVER_DEADWEIGHT", "coarse_designs",
+__all__ = ["DOES_NOT_FIT", "EVALUATED", "IRREGULAR_MEASURES", "MAP_MEASURES", "OVER_DEADWEIGHT", "OVER_POWER",
+           "PUMP_MEASURES", "coarse_designs", "is_active",
            "design_search", "design_summary", "measures_of", "refined_designs", "trade_off_front"]

@@ -23,9 +23,15 @@ def design_lines(summary: dict) -> list[str]:
     if best is None:
         lines.append("no feasible design within the bounds and the deadweight limit")
     else:
+        gains = "".join(f", {key} = {_shown(value)}" for key, value in best.get("controller", {}).items())
         lines.append(f"best: w_t/w4 = {best['tuning_ratio']:.4g}, mass ratio {best['mass_ratio']:.4g} "
-                     f"({best['fluid_mass_t']:.4g} t), eta_t = {best['damping_ratio']:.4g}: {_shown(best['objective'])} {unit} "
-                     f"against {_shown(summary['no_tank_objective'])} {unit} without tank")
+                     f"({best['fluid_mass_t']:.4g} t), eta_t = {best['damping_ratio']:.4g}{gains}: "
+                     f"{_shown(best['objective'])} {unit} against {_shown(summary['no_tank_objective'])} {unit} without tank")
+    if summary["controller"] != "passive":
+        limit = summary["max_pump_power"]
+        over = sum(d["status"] == "over_pump_power_limit" for d in summary["designs"])
+        lines.append(f"active tank ({summary['controller']} law): power limit "
+                     f"{'none' if limit is None else _shown(limit / 1000, ' kW')}, {over} design(s) over it (not ranked)")
     for row in summary["per_speed"]:
         reduction = "" if row["reduction"] is None else f" ({row['reduction']:.3g} % less)"
         failed = [f"{100 * share:.3g} % {where}" for share, where in ((row["failed_fraction_best"], "with the tank"),
@@ -45,8 +51,13 @@ def design_lines(summary: dict) -> list[str]:
         if row["largest_growth_rate_without_tank"] is not None:  # Floquet maps
             growth = (f"; largest growth rate {_shown(row['largest_growth_rate_best'], ' 1/s')} with the tank, "
                       f"{_shown(row['largest_growth_rate_without_tank'], ' 1/s')} without")
+        pump = ""
+        if "largest_pump_power_best" in row:  # an active tank
+            power = row["largest_pump_power_best"]
+            pump = (f"; pump {_shown(None if power is None else power / 1000, ' kW')} at most, "
+                    f"{_shown(row['mean_pump_energy_per_hour_best'], ' kW h')} per hour on the mean")
         lines.append(f"  Fn {row['froude_number']:g}: unstable area {_shown(row['unstable_area_best'], ' m')} with the tank, "
-                     f"{_shown(row['unstable_area_without_tank'], ' m')} without{reduction}{growth}{failed}")
+                     f"{_shown(row['unstable_area_without_tank'], ' m')} without{reduction}{growth}{pump}{failed}")
     lines.append(f"trade-off (fluid mass [t]: least objective with at most that mass [{unit}]):")
     lines += [f"  {_shown(None if row['fluid_mass'] is None else row['fluid_mass'] / 1000)}: {_shown(row['front_objective'])}"
               for row in summary["trade_off"]]
