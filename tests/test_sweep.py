@@ -583,3 +583,60 @@ def test_roll_model_gm_applies_after_the_natural_frequency_whatever_the_order(fo
         config = load_sweep_config(write_config(folder, sweep, "order.toml", head='model = "roll.toml"'))
         ordered.append(config.model_with(dict(sw.sweep_tasks(config)[0].values)))
     assert ordered[0] == ordered[1]
+
+
+# --- an active tank (issue 19 item 3): the controller's law and pump as sweep keys ---------------------------------
+
+# in the bare ship's parametric band, where the Lyapunov law works the pump (at the integrator's own steps: the
+# controller samples every 0.1 s)
+ACTIVE_SWEEP = """preset = "trawler"
+[sweep]
+"controller.law" = ["passive", "lyapunov"]
+"controller.max_power" = [1500.0, 4000.0]
+[grid]
+frequency_ratio = "2.2:2.4:2"
+wave_amplitude = "0.7:0.9:2"
+[simulation]
+periods = 60
+record_periods = 20
+"""
+
+
+def test_a_sweep_of_laws_and_pump_limits_stores_the_pump(folder):
+    path = folder / "active.toml"
+    path.write_text(ACTIVE_SWEEP)
+    ds = sw.run_sweep(load_sweep_config(path), folder / "active.zarr")
+    assert list(ds["controller.law"].values) == ["passive", "lyapunov"]
+    for name in ("pump_power_max", "pump_pressure_max", "pump_flow_max", "pump_energy_per_hour",
+                 "pump_saturated_fraction"):
+        assert ds[name].dims == ("controller.law", "controller.max_power", "wave_amplitude", "frequency_ratio")
+    passive, active = ds.sel({"controller.law": "passive"}), ds.sel({"controller.law": "lyapunov"})
+    # a passive tank has no pump: NaN in its map and its task numbers
+    assert np.isnan(passive["pump_power_max"].values).all() and np.isnan(passive["largest_pump_power"].values).all()
+    power = active["largest_pump_power"].values
+    assert np.all(power <= np.array([1500.0, 4000.0]) * (1 + 1e-9))
+    assert power[1] > 1500.0  # the higher limit lets the pump work harder: each task has its own limit
+    # the task's numbers are its map's stable and unstable cells, recomputed from the store
+    for k in range(2):
+        cell = active.isel({"controller.max_power": k})
+        steady = np.isin(cell["state"].values, (0, 1))
+        assert power[k] == pytest.approx(cell["pump_power_max"].values[steady].max(), rel=1e-12)
+        assert float(cell["mean_pump_energy_per_hour"]) == pytest.approx(
+            cell["pump_energy_per_hour"].values[steady].mean(), rel=1e-12)
+    assert np.all(active["feasible"].values == 1)
+
+
+@pytest.mark.parametrize("sweep, extra, words", [
+    ('"controller.law" = ["lyapunov", "pid"]', "", ("controller.law", "pid")),
+    ('"controller.law" = [1, 2]', "", ("controller.law", "law names")),
+    ('"controller.damping_gain" = [-1.0, 1.0]', "", ("damping_gain", "-1")),
+    ('"controller.law" = ["passive", "lyapunov"]', '[map]\nmethod = "floquet"\n', ("floquet", "time-domain")),
+    ('"waves.froude_number" = [0.2]', '[controller]\nlaw = "roll-rate"\n[map]\nmethod = "floquet"\n',
+     ("floquet", "time-domain")),
+])
+def test_controller_sweep_keys_are_checked_on_load(folder, sweep, extra, words):
+    path = folder / "bad_active.toml"
+    path.write_text(f'preset = "trawler"\n{extra}[sweep]\n{sweep}\n')
+    with pytest.raises(ShiprollInputError) as caught:
+        load_sweep_config(path)
+    assert all(w in str(caught.value) for w in words), caught.value
