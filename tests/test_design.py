@@ -527,3 +527,69 @@ def test_report_renders_the_design_section(capsys, folder):
     one_line_error(*run(capsys, "report", "--preset", "trawler", "--design", folder / "missing.toml", "--out",
                         folder / "r2.html"), "missing.toml")
     assert not (folder / "r2.html").exists()
+
+
+# --- an active tank's gain under a power limit (issue 19 item 3) ----------------------------------------------------
+
+ACTIVE_EXAMPLE = preset_path("trawler", COUPLED).parent / "trawler_design_active.toml"
+
+
+@pytest.fixture(scope="module")
+def active_searches():
+    """The bundled example (a Lyapunov gain under a 3.8 kW limit) and the same search without the limit."""
+    config = load_design_config(ACTIVE_EXAMPLE)
+    assert config.max_pump_power == 3800.0 and config.names[-1] == "controller.damping_gain"
+    from dataclasses import replace
+
+    return config, dz.design_search(config), dz.design_search(replace(config, max_pump_power=None))
+
+
+def test_a_design_under_the_power_limit_stays_within_it(active_searches):
+    config, limited, _ = active_searches
+    power = limited["largest_pump_power"].values  # (design, froude_number)
+    status = limited["status"].values
+    evaluated = status == dz.EVALUATED
+    assert evaluated.any() and np.all(power[evaluated] <= config.max_pump_power)
+    # the designs over it are recorded with their power, and are not the best
+    over = status == dz.OVER_POWER
+    assert over.any() and np.all(np.nanmax(power[over], axis=1) > config.max_pump_power)
+    best = int(limited["best_design"])
+    assert status[best] == dz.EVALUATED and float(limited["best_largest_pump_power"].max()) <= config.max_pump_power
+    assert float(limited["best_controller_damping_gain"]) == limited["controller_damping_gain"].values[best]
+    # the best is the smallest objective among those within the limit
+    assert float(limited["best_objective"]) == np.nanmin(limited["objective"].values[evaluated])
+
+
+def test_without_the_limit_designs_beyond_it_are_ranked(active_searches):
+    """The constraint binds: the same designs without the limit are all ranked, some beyond the power limit."""
+    config, limited, free = active_searches
+    np.testing.assert_array_equal(free["largest_pump_power"].values, limited["largest_pump_power"].values)
+    assert np.all(free["status"].values == dz.EVALUATED)
+    assert np.any(np.nanmax(free["largest_pump_power"].values, axis=1) > config.max_pump_power)
+
+
+def test_the_active_design_summary_and_command(capsys, active_searches):
+    _, limited, _ = active_searches
+    summary = dz.design_summary(limited)
+    assert summary["controller"] == "lyapunov" and summary["max_pump_power"] == 3800.0
+    assert summary["best"]["controller"]["controller.damping_gain"] == float(limited["best_controller_damping_gain"])
+    assert {d["status"] for d in summary["designs"]} >= {"evaluated", "over_pump_power_limit"}
+    code, stdout, err = run(capsys, "design", ACTIVE_EXAMPLE)
+    assert code == 0, err
+    assert "power limit 3.8 kW" in stdout and "controller.damping_gain" in stdout
+
+
+@pytest.mark.parametrize("extra, design, words", [
+    ("", '"controller.damping_gain" = [0.0, 1.0e6]\n', ("controller.damping_gain", "active controller", "passive")),
+    ("", "max_pump_power = 2000.0\n", ("max_pump_power", "active controller")),
+    ('[controller]\nlaw = "roll-rate"\n', '"controller.damping_gain" = [0.0, 1.0e6]\n',
+     ("controller.damping_gain", "roll-rate")),
+    ('[controller]\nlaw = "lyapunov"\n', '"controller.damping_gain" = [-1.0, 1.0e6]\n', ("damping_gain", "-1")),
+    ('[controller]\nlaw = "lyapunov"\n', "max_pump_power = -3.0\n", ("max_pump_power", "> 0")),
+    ('[controller]\nlaw = "lyapunov"\n', "", ("floquet", "time-domain")),  # the design's default method
+])
+def test_bad_active_design_configs_are_one_line_errors(capsys, tmp_path, extra, design, words):
+    path = tmp_path / "active.toml"
+    path.write_text(f'preset = "trawler"\n{extra}{GRID}{TWO_DESIGNS}{design}'.replace(
+        "[grid]", '[map]\nmethod = "time-domain"\n[grid]' if design else "[grid]"))
+    one_line_error(*run(capsys, "design", path, "--json"), *words)
