@@ -91,7 +91,10 @@ def design_command(config, workers, scheduler, connect_timeout, out, plot, as_js
     cells and the speeds, a stability margin that ranks designs whose maps are all stable) |
     "mean_exceedance_probability" | "largest_exceedance_probability" (method "irregular": the weighted
     probability over the speeds, every design meeting the same realizations), points (per parameter,
-    coarse grid), refine (rounds). A grid search, not a global optimiser.
+    coarse grid), refine (rounds). An active tank ([controller] law, time-domain maps): "controller.KEY" =
+    [lo, hi] searches a gain of its law (or a pump limit) beside the tank, and max_pump_power [W] makes a design
+    whose maps' largest pump power exceeds it infeasible (recorded, not ranked). A grid search, not a global
+    optimiser.
     """
     from shiproll.descriptions.design import load_design_config
     from shiproll.interfaces import figures

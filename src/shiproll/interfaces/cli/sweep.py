@@ -37,7 +37,9 @@ def sweep_command(config, out, workers, scheduler, connect_timeout, resume, as_j
 
     CONFIG (TOML): preset = "trawler" or model = "FILE.toml"; [sweep] dotted keys with lists, e.g.
     "tank.tuning" = [0.9, 1.0, 1.1], "tank.mass_ratio", "tank.damping", "ship.gm", "waves.froude_number"
-    or any number of the model file's [ship], [tank], [waves], [simulation]; [grid] frequency_ratio
+    or any number of the model file's [ship], [tank], [waves], [simulation], and for an active tank
+    "controller.law" = ["passive", "lyapunov", ...] and "controller.KEY" (max_power, a gain, ...) over the
+    model file's [controller] as the config's own [controller] table changes it; [grid] frequency_ratio
     and wave_amplitude as "LO:HI:N"; [map] method = "time-domain" | "floquet" | "irregular"; [simulation]
     run settings. With method "irregular" each point is instead the probability that the roll exceeds
     [irregular] threshold_deg within exposure_h over the sea states of [irregular] seas (or a scatter
