@@ -741,7 +741,8 @@ def stability_map(model: CoupledModel, ratios, amplitudes, froude_number: float,
     capsize = _capsize_angles(model, p.shape[1])
     early = early_termination and integrator != "scipy"
     if integrator == "scipy":
-        run_block = partial(batch.integrate_reference, _reference_rhs(model))
+        run_block = partial(batch.integrate_reference, _reference_rhs(model),
+                            update_python=_reference_update(model, steps))
     else:
         rhs, update = kernels(model)
         run_block = partial(batch.integrate_batch, rhs, update=update)
@@ -870,7 +871,10 @@ def _kernel_restoring(model: CoupledModel, column: np.ndarray):
 def _reference_rhs(model: CoupledModel):
     """The plain Python right-hand side of one point (``kernel.coupled_rhs_reference``) for the scipy
     path; the tank's terms from its closed form (the tests check that against the tank's independent
-    energy path)."""
+    energy path). An active tank's state carries its controller's rows after the mechanical ones: the
+    pump's force on the tank row and those rows' rates from the plain-Python reference of the pump
+    (``models._active_reference``, docs/theory.md section 15); its discrete update is
+    :func:`_reference_update`'s."""
     from shiproll.models.coupled_tank import add_tank_terms
 
     def tank(q, v, column):
@@ -879,12 +883,37 @@ def _reference_rhs(model: CoupledModel):
         return mass, force
 
     restoring = _exact_restoring(model)
+    if not is_active(model):
+        def rhs(t, y, column):
+            terms = None if model.tank is None else (lambda q, v: tank(q, v, column))
+            return kernel.coupled_rhs_reference(t, y, column, terms, restoring)
 
-    def rhs(t, y, column):
-        terms = None if model.tank is None else (lambda q, v: tank(q, v, column))
-        return kernel.coupled_rhs_reference(t, y, column, terms, restoring)
+        return rhs
+    pump = _pump_reference(model)
 
-    return rhs
+    def controlled(t, y, column):
+        def terms(q, v):
+            mass, force = tank(q, v, column)
+            force[3] += pump.tank_force(y)
+            return mass, force
+
+        mechanical = kernel.coupled_rhs_reference(t, y[:kernel.N_STATE], column, terms, restoring)
+        return np.concatenate([mechanical, pump.rates(y)])
+
+    return controlled
+
+
+def _pump_reference(model: CoupledModel):
+    """The plain-Python pump and controller of an active tank's model (``models._active_reference``)."""
+    from shiproll.models._active_reference import ActiveTankReference
+
+    return ActiveTankReference(model.tank.tank, model.tank.controller)
+
+
+def _reference_update(model: CoupledModel, steps_per_period: int):
+    """The scipy path's discrete update of an active tank's run at ``steps_per_period`` (its controller's
+    samples, delay queue and the pump's monitors, in plain Python); None for a passive model."""
+    return _pump_reference(model).update_python(steps_per_period) if is_active(model) else None
 
 
 # The upright heave-pitch response is run SETTLE_PERIODS encounter periods from its linear steady
@@ -1122,7 +1151,7 @@ def simulate(model: CoupledModel, frequency_ratio: float, amplitude: float, frou
     if integrator == "scipy":
         result = batch.integrate_reference(_reference_rhs(model), y0, p, p[kernel.P_OMEGA], steps_per_period=steps,
                                            periods=periods, record_periods=record, angle_index=1, capsize_angle=capsize,
-                                           store_every=store)
+                                           store_every=store, update_python=_reference_update(model, steps))
     else:
         rhs, update = kernels(model)
         result = batch.integrate_batch(rhs, y0, p, p[kernel.P_OMEGA], steps_per_period=steps, periods=periods,
