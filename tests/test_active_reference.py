@@ -188,5 +188,5 @@ def test_the_update_is_the_kernels_step_after_step(default_tank, law):
                                    err_msg=f"step {step}")
     assert y_reference[k.N_STATE + at.X_SATURATED] > 0  # the limits cut at some steps
     assert y_reference[k.N_STATE + at.X_APPLIED] != 0.0
-    if law == "tuning":  # the roll's frequency measured, 0.95 rad/s (twelve half periods weighted in, interpolated between samples: within 1 %)
+    if law == "tuning":  # the roll's frequency, 0.95 rad/s: twelve half periods weighted in, within 1 %
         assert y_reference[k.N_STATE + at.X_FREQUENCY] == pytest.approx(0.95, rel=0.01)

@@ -96,7 +96,8 @@ class ActiveTankReference:
     def desired_level(self, phi: float, rate: float) -> float:
         """The Lyapunov law's tau_d = (k phi' + delta |phi| tanh(phi' / eps)) / c_t4 (eq. 15.5)."""
         g = self.controller.law_gains
-        return (g["damping_gain"] * rate + g["parametric_bound"] * abs(phi) * math.tanh(rate / g["boundary_layer"])) / self.c_t4
+        rolling = g["parametric_bound"] * abs(phi) * math.tanh(rate / g["boundary_layer"])
+        return (g["damping_gain"] * rate + rolling) / self.c_t4
 
     def command(self, phi: float, rate: float, tau: float, tau_rate: float, frequency: float) -> float:
         """The law's pressure command [Pa] from what the ship measures (and the measured roll frequency)."""
@@ -110,7 +111,8 @@ class ActiveTankReference:
                      - self.a_tt * (w_c**2 * (tau - self.desired_level(phi, rate)) + 2.0 * zeta * w_c * tau_rate))
             return force / force_per_pascal
         if law == "tuning":  # eq. 15.7
-            added = max(self.a_tt * (g["tuning_ratio"] * frequency) ** 2 - self.c_tt, (STIFFNESS_FLOOR - 1.0) * self.c_tt)
+            wanted = self.a_tt * (g["tuning_ratio"] * frequency) ** 2 - self.c_tt
+            added = max(wanted, (STIFFNESS_FLOOR - 1.0) * self.c_tt)
             return -added * tau / force_per_pascal
         raise ValueError(f"no law {law!r}")  # an active Controller has one of the three
 
