@@ -300,3 +300,35 @@ def test_zero_gains_give_the_passive_tank_bit_for_bit(default_model):
     for name in ("roll", "tank", "heave", "pitch"):
         np.testing.assert_array_equal(one[name].values, other[name].values)
     assert other.attrs["pump_energy"] == 0.0
+
+
+def _rates(controller, y8, applied, actuator):
+    """The controlled kernel's rates at one state with the applied command and the lagged pressure given."""
+    column = _roll_tank_column(controller)
+    y = np.zeros((k.N_CONTROLLED_STATE, 1))
+    y[:8, 0] = y8
+    y[k.N_STATE + at.X_APPLIED, 0], y[k.N_STATE + at.X_ACTUATOR, 0] = applied, actuator
+    rate = np.empty_like(y)
+    k.controlled_coupled_rhs(np.zeros(1), np.ascontiguousarray(y), rate, column)
+    return rate[k.N_STATE:, 0]
+
+
+def test_the_pumps_pressure_lags_its_command_by_its_time_constant():
+    """d(dp)/dt = (u - dp) / T_p (section 15.2), and without a lag no rate at all (dp is the command)."""
+    lagged = Controller("roll-rate", lag=0.15, max_pressure=1e9, max_flow=1e9, max_power=1e15)
+    rates = _rates(lagged, np.zeros(8), 1000.0, 200.0)
+    assert rates[at.X_ACTUATOR] == pytest.approx(800.0 / 0.15, rel=1e-14)
+    assert _rates(Controller("roll-rate", lag=0.0), np.zeros(8), 1000.0, 200.0)[at.X_ACTUATOR] == 0.0
+
+
+def test_the_energy_drawn_counts_driving_not_braking_and_the_work_both():
+    pump = Controller("roll-rate", lag=0.0, max_pressure=1e9, max_flow=1e9, max_power=1e15)
+    flow_to_port = np.array([0, 0, 0, 0.02, 0, 0, 0, 0.05])  # tau' > 0: the fluid flows to port
+    b, area = TANK.centre_distance / 2, TANK.reservoir_width * TANK.length
+    flow = area * b * (1 + math.tan(0.02) ** 2) * 0.05
+    driving = _rates(pump, flow_to_port, 3000.0, 0.0)
+    assert driving[at.X_WORK] == pytest.approx(3000.0 * flow, rel=1e-14)
+    assert driving[at.X_ENERGY] == driving[at.X_WORK] > 0
+    braking = _rates(pump, flow_to_port, -3000.0, 0.0)
+    assert braking[at.X_WORK] == pytest.approx(-3000.0 * flow, rel=1e-14)
+    assert braking[at.X_ENERGY] == 0.0

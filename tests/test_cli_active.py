@@ -19,9 +19,6 @@ PRESSURE_LIMIT, POWER_LIMIT = 15.0, 2.5  # [kPa], [kW]
 PUMP_KEYS = ("pump_pressure_max_kpa", "pump_flow_max", "pump_power_max_kw")
 IRREGULAR_RUN = ("--hs", "1.5", "--tp", "6", "--realizations", "2", "--duration", "60", "--ramp", "20", "--components",
                  "20")
-IRREGULAR_PENDING = pytest.mark.xfail(strict=True, reason="the irregular study takes an active tank's controller in "
-                                                          "another change of issue 19 (branch wt-irrctl)")
-
 
 @pytest.mark.parametrize("law", ["roll-rate", "lyapunov", "tuning"])
 def test_simulate_runs_each_law_within_the_pump_flags(capsys, tmp_path, law):
@@ -46,18 +43,18 @@ def test_simulate_runs_each_law_within_the_pump_flags(capsys, tmp_path, law):
 
 
 def test_the_lyapunov_pump_works_against_its_limit(capsys):
-    """At the default ship's Fig. 5 condition the Lyapunov law asks more than 2.5 kW: the limit cuts it (saturated
-    steps), which a run that ignored the flag would not show."""
+    """At the default ship's Fig. 5 condition the Lyapunov law asks more than 1 kW while it stops the roll from
+    the initial heel (its peak): a 1 kW limit cuts it there, which a run that ignored the flag would not show."""
     code, stdout, err = run(capsys, "simulate", "--preset", "trawler", "--controller", "lyapunov", "--duration", "60",
                             "--json")
     assert code == 0, err
     free = json.loads(stdout)
-    assert free["pump_power_max_kw"] > POWER_LIMIT
-    code, stdout, err = run(capsys, "simulate", "--preset", "trawler", "--controller", "lyapunov", *LIMITS,
-                            "--duration", "60", "--json")
+    code, stdout, err = run(capsys, "simulate", "--preset", "trawler", "--controller", "lyapunov", "--pump-max-power",
+                            "1000", "--duration", "60", "--json")
     assert code == 0, err
     limited = json.loads(stdout)
-    assert limited["pump_saturated_fraction"] > free["pump_saturated_fraction"]
+    assert free["pump_power_peak_kw"] > 1.0 >= limited["pump_power_peak_kw"] * (1 - 1e-9)
+    assert limited["pump_power_peak_kw"] == pytest.approx(1.0)  # it ran at its limit
 
 
 def test_simulate_passive_and_without_tank_say_so_and_have_no_pump(capsys):
@@ -110,7 +107,6 @@ def test_bad_controller_flags_are_one_line_errors(capsys, command, args, words):
     one_line_error(*run(capsys, command, "--preset", "trawler", *args, "--json"), *words)
 
 
-@IRREGULAR_PENDING
 def test_irregular_reports_the_pump(capsys):
     code, stdout, err = run(capsys, "irregular", "--preset", "trawler", "--controller", "lyapunov", *LIMITS,
                             *IRREGULAR_RUN, "--no-compare-bare", "--json")
@@ -121,10 +117,9 @@ def test_irregular_reports_the_pump(capsys):
     assert 0 < s["pump_pressure_max_kpa"] <= PRESSURE_LIMIT * (1 + 1e-9)
 
 
-@IRREGULAR_PENDING
 def test_irregular_map_reports_the_pump_per_tank(capsys):
     code, stdout, err = run(capsys, "irregular-map", "--preset", "trawler", "--controller", "lyapunov", *LIMITS,
-                            "--hs", "1:1.5:2", "--tp", "6:6:1", "--froude-number", "0.2:0.2:1", *IRREGULAR_RUN[2:],
+                            "--hs", "1:1.5:2", "--tp", "6:6:1", "--froude-number", "0.2:0.2:1", *IRREGULAR_RUN[4:],
                             "--json")
     assert code == 0, err
     s = json.loads(stdout)

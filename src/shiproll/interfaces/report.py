@@ -699,14 +699,14 @@ def _active_section(ds, figure) -> str:
         "initial heel), the energy drawn per hour of the record window (no credit for braking), the share of steps "
         "at a limit.")
     header = ["tank", "unstable area", "unstable cells", "steady power [kW]", "peak power [kW]",
-              "peak pressure [kPa]", "energy per hour [kWh]", "at a limit"]
+              "steady pressure [kPa]", "energy per hour [kWh]", "steps at a limit"]
     rows = []
     for name in ds["tank"].values:
         d = ds.sel(tank=name)
         rows.append([str(name), format_value(float(d["unstable_area"])), _percent(float(d["unstable_fraction"])),
                      _cell(float(d["largest_pump_power"]), 1e-3), _cell(float(d["peak_pump_power"]), 1e-3),
                      _cell(float(d["largest_pump_pressure"]), 1e-3), _cell(float(d["mean_pump_energy_per_hour"])),
-                     _percent(float(d["largest_saturated_fraction"]))])
+                     _percent(float(d["mean_saturated_fraction"]))])
     shown = figure(figures.controller_comparison_figure(ds),
                    "Left: the unstable and capsized cells of each variant; right: the unstable area each leaves and "
                    "the energy its pump draws per hour (the peak power marked).", "active tank comparison")

@@ -64,7 +64,9 @@ PUMP_SUMMARY = {"pump_pressure_max": ("pump_pressure_max_kpa", "pump_pressure_ma
                 "pump_flow_max": ("pump_flow_max", "pump_flow_max", 1.0),
                 "pump_power_max": ("pump_power_max_kw", "pump_power_max_kw", 1e-3),
                 "pump_energy_per_hour": ("pump_energy_per_hour_kwh", "pump_energy_per_hour_mean_kwh", 1.0),
-                "pump_saturated_fraction": ("pump_saturated_fraction", "pump_saturated_fraction_mean", 1.0)}
+                "pump_saturated_fraction": ("pump_saturated_fraction", "pump_saturated_fraction_mean", 1.0),
+                "pump_pressure_peak": ("pump_pressure_peak_kpa", "pump_pressure_peak_kpa", 1e-3),
+                "pump_power_peak": ("pump_power_peak_kw", "pump_power_peak_kw", 1e-3)}
 
 
 def _finite_or_none(value):
@@ -82,7 +84,11 @@ def pump_summary(ds, over: str | None = None) -> dict:
     Nothing of the pump where the Dataset has none (a passive tank, no tank)."""
     from shiproll.studies.pump import CELLS, has_pump, pump_over_cells, steady_cells
 
-    out = {} if "controller" not in ds.attrs else {"controller": str(ds.attrs["controller"])}
+    out = {}
+    if "controller" in ds.attrs:
+        out["controller"] = str(ds.attrs["controller"])
+    elif "controller" in ds.coords and ds["controller"].ndim == 0:  # one tank of an irregular study
+        out["controller"] = str(ds["controller"].values)
     if all(name in ds.attrs for name in PUMP_SUMMARY):
         out.update({one: _finite_or_none(ds.attrs[name] * scale) for name, (one, _, scale) in PUMP_SUMMARY.items()})
         return out

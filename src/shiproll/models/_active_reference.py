@@ -164,6 +164,9 @@ class ActiveTankReference:
             x[rows.X_ACTUATOR] = x[rows.X_APPLIED]
         pressure, flow, asked = self.pump(y)
         x[rows.X_PRESSURE], x[rows.X_FLOW], x[rows.X_POWER] = pressure, flow, pressure * flow
+        x[rows.X_PEAK_PRESSURE] = max(x[rows.X_PEAK_PRESSURE], abs(pressure))
+        x[rows.X_PEAK_FLOW] = max(x[rows.X_PEAK_FLOW], abs(flow))
+        x[rows.X_PEAK_POWER] = max(x[rows.X_PEAK_POWER], abs(pressure * flow))
         if abs(pressure) < abs(asked):
             x[rows.X_SATURATED] += 1.0
         return y

@@ -248,6 +248,8 @@ def _measure_frequency(p, row, i, y, s0, t, phi, interval):
                 estimate = math.pi / (crossing - last)
                 y[s0 + X_FREQUENCY, i] += p[g + 2, i] * (estimate - y[s0 + X_FREQUENCY, i])
             y[s0 + X_CROSSING_TIME, i] = crossing
+        else:  # a swing within the dead band: the next half period is timed from the next crossing
+            y[s0 + X_CROSSING_TIME, i] = -1.0
         y[s0 + X_SWING, i] = 0.0
     y[s0 + X_PHI_PREVIOUS, i] = phi
 
@@ -282,8 +284,8 @@ def set_sampling(p: np.ndarray, row: int, dt, steps_per_period: int | None = Non
 
 
 def initial_controller_states(p: np.ndarray, row: int, s0: int, y0: np.ndarray) -> None:
-    """Fill the controller rows of the initial states ``y0`` (in place): the pump idle, the first sample
-    after the first step, the tuning law's frequency at the tank's own (no added stiffness at the start)."""
+    """Fill the controller rows of the initial states ``y0`` (in place): the pump idle until the first sample
+    (at step C_SAMPLE_STEPS), the tuning law's frequency at the tank's own (no added stiffness at the start)."""
     for i in range(y0.shape[1]):
         if p[row + C_LAW, i] == 0.0:
             continue

@@ -16,6 +16,7 @@ from shiproll.errors import ShiprollInputError
 from shiproll.studies.coupled import (CAPSIZED, PUMP_VARIABLES, STABLE, UNSTABLE, CoupledModel, is_active,
                                       stability_map)
 from shiproll.studies.provenance import coordinate, provenance
+from shiproll.studies.pump import CELLS, has_pump, pump_over_cells
 
 ACTIVE_LAWS = tuple(law for law in LAWS if law != "passive")
 MAP_VARIABLES = ("state", "roll_amplitude", "tank_amplitude")
@@ -67,21 +68,28 @@ def controller_comparison(variants: dict, ratios, amplitudes, froude_number: flo
         data["loses_to_passive"] = (dims, loses.astype(np.int8),
                                     {"long_name": "active law unstable or capsized where the passive tank is stable",
                                      "units": "1"})
+    pump = {name: pump_over_cells(maps[name]) if has_pump(maps[name]) else {} for name in names}
+
+    def over_cells(variable):
+        return [pump[name].get(variable, math.nan) for name in names]
+
     per_tank = {
         "unstable_area": ([maps[name].attrs["unstable_area"] for name in names],
                           "unstable or capsized cells times the cell area", "1"),
         "unstable_fraction": ([maps[name].attrs["unstable_fraction"] + maps[name].attrs["capsized_fraction"]
                                for name in names], "share of unstable or capsized cells", "1"),
-        "largest_pump_power": (_over_cells(data, "pump_power_max", np.nanmax),
-                               "largest pump power over the map's record windows (steady)", "W"),
-        "peak_pump_power": (_over_cells(data, "pump_power_peak", np.nanmax),
-                            "largest pump power over the map's whole runs (the start from the initial heel too)", "W"),
-        "largest_pump_pressure": (_over_cells(data, "pump_pressure_max", np.nanmax),
-                                  "largest pump pressure over the map", "Pa"),
-        "mean_pump_energy_per_hour": (_over_cells(data, "pump_energy_per_hour", np.nanmean),
-                                      "mean over the map's cells of the energy the pump draws per hour", "kW h"),
-        "largest_saturated_fraction": (_over_cells(data, "pump_saturated_fraction", np.nanmax),
-                                       "largest share of a cell's steps with the pump at a limit", "1"),
+        "largest_pump_power": (over_cells("pump_power_max"), f"largest pump power over the record windows of the {CELLS}",
+                               "W"),
+        "peak_pump_power": (over_cells("pump_power_peak"),
+                            f"largest pump power over the whole runs (the start from the initial heel too) of the {CELLS}",
+                            "W"),
+        "largest_pump_pressure": (over_cells("pump_pressure_max"),
+                                  f"largest pump pressure over the record windows of the {CELLS}", "Pa"),
+        "mean_pump_energy_per_hour": (over_cells("pump_energy_per_hour"),
+                                      f"mean energy the pump draws per hour of the record windows of the {CELLS}",
+                                      "kW h"),
+        "mean_saturated_fraction": (over_cells("pump_saturated_fraction"),
+                                    f"mean share of the steps with the pump at a limit, {CELLS}", "1"),
     }
     for name, (values, text, units) in per_tank.items():
         data[name] = ("tank", np.asarray(values, float), {"long_name": text, "units": units})
@@ -105,16 +113,6 @@ def _shifted(progress, index, count):
     def report(done, total):
         progress(index * total + done, count * total)
     return report
-
-
-def _over_cells(data, name, reduce):
-    values = data[name][1]
-    with np.errstate(all="ignore"):
-        out = []
-        for row in values:
-            finite = row[np.isfinite(row)]
-            out.append(float(reduce(finite)) if finite.size else math.nan)
-    return out
 
 
 def verdict(ds: xr.Dataset) -> str:

@@ -12,7 +12,8 @@ import numpy as np
 
 from shiproll.studies.coupled import PUMP_VARIABLES, STABLE, UNSTABLE
 
-EXTREMES = ("pump_pressure_max", "pump_flow_max", "pump_power_max")  # the largest over the cells
+# the largest over the cells: over their record windows, and the whole runs' peaks (the start too)
+EXTREMES = ("pump_pressure_max", "pump_flow_max", "pump_power_max", "pump_pressure_peak", "pump_power_peak")
 MEANS = ("pump_energy_per_hour", "pump_saturated_fraction")  # the mean over the cells
 CELLS = "stable and unstable cells (capsized and failed left out)"
 

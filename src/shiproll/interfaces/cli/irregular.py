@@ -376,7 +376,11 @@ def _pump_of(ds, label) -> dict:
     from shiproll.studies.pump import has_pump
 
     if label is None or not has_pump(ds):
-        return {k: v for k, v in pump_summary(ds).items() if k == "controller"}
+        out = {k: v for k, v in pump_summary(ds).items() if k == "controller"}
+        if "controller" not in out and "controller" in ds.coords:  # per tank: the tank's law (none: no tank)
+            laws = sorted({str(law) for law in ds["controller"].values} - {"none"})
+            out["controller"] = ", ".join(laws) if laws else "none"
+        return out
     return pump_summary(ds.sel(tank=label), "realizations with a record")
 
 
@@ -589,6 +593,6 @@ def _map_lines(summary: dict, period_name: str, np) -> list[str]:
                 lines.append(f"{h:8.3g}" + "".join(f"{v:8.3f}" if np.isfinite(v) else f"{'-':>8s}" for v in row))
     for label, pump in summary.get("pump", {}).items():
         if "pump_over" in pump:
-            lines.append(f"{label}: " + _pump_line(summary["controller"], pump))
+            lines.append(f"{label}: " + _pump_line(pump.get("controller", summary["controller"]), pump))
     lines.append(summary["exposure_rule"])
     return lines
