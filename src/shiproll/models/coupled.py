@@ -32,7 +32,8 @@ import numpy as np
 from numba import njit
 
 from shiproll.models._restoring_kernel import tabulated_restoring, upright_restoring
-from shiproll.models.active_tank import N_CONTROLLER_STATES, controller_rates, controller_update
+from shiproll.models.active_tank import (C_MAX_PRESSURE, DYNAMIC_ROWS, N_CONTROLLER_STATES, controller_rates,
+                                        controller_update)
 from shiproll.models.coupled_tank import N_PARAMETERS as N_TANK_PARAMETERS
 from shiproll.models.coupled_tank import P_CONTROLLER as TANK_CONTROLLER
 from shiproll.models.coupled_tank import friction_rate, tank_terms
@@ -592,3 +593,169 @@ def variational_of(rhs, t, y, dydt, p):
         _shift_along(base, y, row, shifted)
         rhs(t, shifted, shifted_rate, p)
         _column_rates(y, row, rate, shifted_rate, dydt)
+
+
+# --- the closed loop's variational equation: an active tank about the upright orbit (docs/theory.md 15.7) ---
+
+# A column of the closed loop's variational equation: d phi, d tau, d phi', d tau', then the controller's
+# dynamic rows (``active_tank.DYNAMIC_ROWS``: the lagged pressure, the applied command, the delay queue) in
+# units of the pump's largest pressure (so that the monodromy's entries are of one order: a similarity
+# transform, the multipliers unchanged)
+CONTROLLED_COMPONENTS = 4 + len(DYNAMIC_ROWS)
+
+
+def controlled_variational_width(columns: int) -> int:
+    """Rows of the closed loop's variational state with ``columns`` perturbation columns: the controlled
+    state (N_CONTROLLED_STATE rows), then CONTROLLED_COMPONENTS rows per column."""
+    return N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * columns
+
+
+@njit(inline="always")
+def _controlled_shift_along(base, y, row, p, shifted):
+    """The controlled state moved VARIATIONAL_STEP along the column in rows ``row`` ... (roll, tank, their
+    rates, and the controller's dynamic rows, these scaled by the pump's largest pressure)."""
+    for d in range(N_CONTROLLED_STATE):
+        for i in range(base.shape[1]):
+            shifted[d, i] = base[d, i]
+    for i in range(base.shape[1]):
+        shifted[1, i] += VARIATIONAL_STEP * y[row, i]
+        shifted[3, i] += VARIATIONAL_STEP * y[row + 1, i]
+        shifted[5, i] += VARIATIONAL_STEP * y[row + 2, i]
+        shifted[7, i] += VARIATIONAL_STEP * y[row + 3, i]
+    for j in range(len(DYNAMIC_ROWS)):
+        r = N_STATE + DYNAMIC_ROWS[j]
+        for i in range(base.shape[1]):
+            shifted[r, i] += VARIATIONAL_STEP * p[P_CONTROLLER + C_MAX_PRESSURE, i] * y[row + 4 + j, i]
+
+
+@njit(inline="always")
+def _controlled_column_rates(y, row, p, rate, shifted_rate, dydt):
+    """:func:`_column_rates` with the one-sided differences of the controller's dynamic rows' rates."""
+    _column_rates(y, row, rate, shifted_rate, dydt)
+    for j in range(len(DYNAMIC_ROWS)):
+        r = N_STATE + DYNAMIC_ROWS[j]
+        for i in range(y.shape[1]):
+            scale = VARIATIONAL_STEP * p[P_CONTROLLER + C_MAX_PRESSURE, i]
+            dydt[row + 4 + j, i] = (shifted_rate[r, i] - rate[r, i]) / scale
+
+
+@njit
+def controlled_variational_of(rhs, t, y, dydt, p):
+    """:func:`variational_of` for a controlled right-hand side (:func:`controlled_coupled_rhs` or a
+    tabulated restoring's ``controlled``): the controlled state (N_CONTROLLED_STATE rows) and as many
+    columns of CONTROLLED_COMPONENTS rows as ``y`` holds (:func:`controlled_variational_width`), each moved
+    along roll, the tank, their rates and the controller's dynamic rows. Between the controller's samples
+    its rows move only by the pump's lag; the samples are :func:`controlled_variational_update`'s."""
+    m = y.shape[1]
+    columns = (y.shape[0] - N_CONTROLLED_STATE) // CONTROLLED_COMPONENTS
+    base = np.ascontiguousarray(y[:N_CONTROLLED_STATE])
+    rate = np.empty((N_CONTROLLED_STATE, m))
+    rhs(t, base, rate, p)
+    shifted = np.empty((N_CONTROLLED_STATE, m))
+    shifted_rate = np.empty((N_CONTROLLED_STATE, m))
+    for d in range(N_CONTROLLED_STATE):
+        for i in range(m):
+            dydt[d, i] = rate[d, i]
+    for c in range(columns):
+        row = N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * c
+        _controlled_shift_along(base, y, row, p, shifted)
+        rhs(t, shifted, shifted_rate, p)
+        _controlled_column_rates(y, row, p, rate, shifted_rate, dydt)
+
+
+def controlled_variational_form(rhs):
+    """The closed loop's variational right-hand side for the controlled ``rhs`` by
+    :func:`controlled_variational_of` (compiled in each session: numba caches no function that takes
+    another as a value); the exact restoring's own is :func:`tabulated_controlled_variational_rhs`."""
+
+    @njit
+    def variational(t, y, dydt, p):
+        controlled_variational_of(rhs, t, y, dydt, p)
+
+    return variational
+
+
+@njit(cache=True, error_model="numpy")
+def tabulated_controlled_variational(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step, x,
+                                     weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                                     upright_step):
+    """:func:`controlled_variational_of` for :func:`tabulated_controlled_rhs`, the restoring evaluated once, at
+    the state, as :func:`tabulated_upright_variational` does (upright orbit only, for the same reasons): a
+    column's restoring is the state's with K + (dK/dphi) d phi; the pump's force and the controller's rates
+    (``active_tank.controller_rates``), the tank, damping and mass per column."""
+    m = y.shape[1]
+    columns = (y.shape[0] - N_CONTROLLED_STATE) // CONTROLLED_COMPONENTS
+    base = np.ascontiguousarray(y[:N_CONTROLLED_STATE])
+    w = np.empty((N_SCRATCH, m))
+    rate = np.empty((N_CONTROLLED_STATE, m))
+    _trigonometry(t, base, p, w)
+    controller_rates(base, rate, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE)
+    roll_stiffness = np.empty(m)
+    tabulated_restoring_into(base, p, w, roll_stiffness, table, level_low, inverse_level_step, level_step, heel_step,
+                             x, weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
+                             upright_step)
+    accelerations(base, rate, p, w)
+    for d in range(N_CONTROLLED_STATE):
+        for i in range(m):
+            dydt[d, i] = rate[d, i]
+    shifted = np.empty((N_CONTROLLED_STATE, m))
+    rolled = np.empty((N_SCRATCH, m))
+    shifted_rate = np.empty((N_CONTROLLED_STATE, m))
+    for i in range(m):  # a column moves roll, the tank, their rates and the pump: the wave and pitch rows stay
+        for s in (S_COS_CHI, S_SIN_CHI, S_COS_THETA, S_SIN_THETA, S_RESTORING, S_RESTORING + 2):
+            rolled[s, i] = w[s, i]
+    for c in range(columns):
+        row = N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * c
+        _controlled_shift_along(base, y, row, p, shifted)
+        _roll_and_tank_trigonometry(shifted, p, rolled)
+        controller_rates(shifted, shifted_rate, p, P_CONTROLLER, N_STATE, rolled, S_PUMP_FORCE)
+        for i in range(m):
+            rolled[S_RESTORING + 1, i] = w[S_RESTORING + 1, i] + roll_stiffness[i] * VARIATIONAL_STEP * y[row, i]
+        accelerations(shifted, shifted_rate, p, rolled)
+        _controlled_column_rates(y, row, p, rate, shifted_rate, dydt)
+
+
+def tabulated_controlled_variational_rhs(tabulated):
+    """The closed loop's variational right-hand side of the exact restoring (:func:`tabulated_controlled_variational`
+    with the hull's table, ``tabulated`` a ``TabulatedRestoring``), as :func:`tabulated_restoring_rhs` makes its
+    closures: the closure's body alone is compiled in a session."""
+    (table, level_low, inverse_level_step, level_step, heel_step, x, weights, draft, centre, weight,
+     density) = tabulated.kernel_arguments()
+    upright, upright_low, upright_inverse, upright_step = tabulated.upright_arguments()[:4]
+
+    @njit(error_model="numpy")
+    def variational(t, y, dydt, p):
+        tabulated_controlled_variational(t, y, dydt, p, table, level_low, inverse_level_step, level_step, heel_step,
+                                         x, weights, draft, centre, weight, density, upright, upright_low,
+                                         upright_inverse, upright_step)
+
+    variational.chunk = TABULATED_CHUNK
+    return variational
+
+
+@njit(cache=True, error_model="numpy")
+def controlled_variational_update(t, y, scratch, p):
+    """The integrator's update of the closed loop's variational equation: the controller's discrete update
+    (``active_tank.controller_update``) applied to the state and to the state moved along each column (same
+    t, same step counter: the samples fall together), each column's dynamic rows the one-sided difference of
+    the two. About the upright orbit the command is zero and the pump idles, so the moved states' commands
+    stay far inside the pump's limits: the update of the columns is the unsaturated law's, linear in the
+    measured states and the queue."""
+    m = y.shape[1]
+    columns = (y.shape[0] - N_CONTROLLED_STATE) // CONTROLLED_COMPONENTS
+    before = y[:N_CONTROLLED_STATE].copy()
+    after = before.copy()
+    controller_update(t, after, p, P_CONTROLLER, N_STATE)
+    shifted = np.empty((N_CONTROLLED_STATE, m))
+    for c in range(columns):
+        row = N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * c
+        _controlled_shift_along(before, y, row, p, shifted)
+        controller_update(t, shifted, p, P_CONTROLLER, N_STATE)
+        for j in range(len(DYNAMIC_ROWS)):
+            r = N_STATE + DYNAMIC_ROWS[j]
+            for i in range(m):
+                scale = VARIATIONAL_STEP * p[P_CONTROLLER + C_MAX_PRESSURE, i]
+                y[row + 4 + j, i] = (shifted[r, i] - after[r, i]) / scale
+    for d in range(N_CONTROLLED_STATE):
+        for i in range(m):
+            y[d, i] = after[d, i]

@@ -915,6 +915,12 @@ def floquet_map(model: CoupledModel, ratios, amplitudes, froude_number: float, h
     modulus above 1 is unstable. Amplitudes and capsizes need
     the time-domain map.
 
+    With an active tank the variational equation is the closed loop's (:func:`closed_loop_monodromy`,
+    docs/theory.md section 15.7): its columns span roll, the tank and the controller's dynamic rows, the
+    monodromy is (4 + n_c) x (4 + n_c), and the settling and the monodromy run at least
+    :func:`closed_loop_steps` steps per period, so that the controller's samples are whole steps that repeat
+    with the encounter period.
+
     ``growth_rate`` [1/s] is the Floquet exponent of the largest multiplier, sigma = ln|mu| / T_e =
     w_e ln|mu| / 2 pi (|mu| = exp(sigma T_e)): the rate at which the slowest-decaying free roll (and
     tank) motion grows (> 0) or dies out (< 0) on the wave; on calm water (A_w = 0) without a tank
@@ -924,22 +930,16 @@ def floquet_map(model: CoupledModel, ratios, amplitudes, froude_number: float, h
     grid_ratio, grid_amp = np.meshgrid(ratios, amplitudes)
     p = parameter_columns(model, grid_ratio, grid_amp, froude_number, heading)
     n = p.shape[1]
-    y0 = np.zeros((kernel.N_VARIATIONAL, n))
-    rhs, variational = right_hand_sides(model)
+    active = is_active(model)
+    if active:
+        monodromy_steps = settle_steps = closed_loop_steps(model, p, max(monodromy_steps, settle_steps))
     settled = upright_response(model, p, settle_periods, settle_steps, tolerance=settle_tolerance)
-    unbounded = np.full(n, np.inf)
-    y0[:kernel.N_STATE] = settled.final
-    for c in range(4):
-        y0[kernel.N_STATE + 4 * c + c] = 1.0
     if progress is not None:
         progress(n // 2, n)
-    period = batch.integrate_batch(variational, y0, p, p[kernel.P_OMEGA], steps_per_period=monodromy_steps,
-                                   periods=1, record_periods=0, angle_index=1, capsize_angle=unbounded)
-    columns = period.final[kernel.N_STATE:].reshape(4, 4, n)  # [column, component, point]
-    size = 4 if model.tank is not None else 2
-    monodromy = np.transpose(columns, (2, 1, 0))  # point x component x column
-    if size == 2:  # no tank: roll alone (phi, phi')
-        monodromy = monodromy[:, [0, 2]][:, :, [0, 2]]
+    if active:
+        monodromy, closed_loop = closed_loop_monodromy(model, p, settled.final, monodromy_steps)
+    else:
+        monodromy, closed_loop = _roll_tank_monodromy(model, p, settled.final, monodromy_steps), {}
     finite = np.all(np.isfinite(monodromy), axis=(1, 2))
     largest = np.full(n, np.nan)
     largest[finite] = np.abs(np.linalg.eigvals(monodromy[finite])).max(axis=1)
@@ -977,7 +977,109 @@ def floquet_map(model: CoupledModel, ratios, amplitudes, froude_number: float, h
     ds.attrs["largest_growth_rate"] = float(np.max(growth[finite])) if finite.any() else math.nan
     ds.attrs["mean_growth_rate"] = float(np.mean(growth[finite])) if finite.any() else math.nan
     ds.attrs.update(roll_damping_attrs(model, froude_number))
+    if active:
+        ds.attrs.update({**controller_attrs(model), **closed_loop})
     return _summarise(ds)
+
+
+def _roll_tank_monodromy(model: CoupledModel, p: np.ndarray, orbit: np.ndarray, steps: int) -> np.ndarray:
+    """The monodromy matrices (n, 4, 4) of the roll-tank variational equation about the upright ``orbit``
+    (N_STATE, n) over one encounter period at ``steps`` per period, point x component x column, in
+    (phi, tau, phi', tau'); (n, 2, 2) in (phi, phi') without a tank."""
+    n = p.shape[1]
+    y0 = np.zeros((kernel.N_VARIATIONAL, n))
+    variational = right_hand_sides(model)[1]
+    y0[:kernel.N_STATE] = orbit
+    for c in range(4):
+        y0[kernel.N_STATE + 4 * c + c] = 1.0
+    period = batch.integrate_batch(variational, y0, p, p[kernel.P_OMEGA], steps_per_period=steps, periods=1,
+                                   record_periods=0, angle_index=1, capsize_angle=np.full(n, np.inf))
+    columns = period.final[kernel.N_STATE:].reshape(4, 4, n)  # [column, component, point]
+    monodromy = np.transpose(columns, (2, 1, 0))  # point x component x column
+    if model.tank is None:  # roll alone (phi, phi')
+        monodromy = monodromy[:, [0, 2]][:, :, [0, 2]]
+    return monodromy
+
+
+# What a closed-loop Floquet map linearises (its attrs ``closed_loop``; docs/theory.md section 15.7)
+CLOSED_LOOP_LINEARISATION = "linearised about the upright orbit, where the pump idles: the unsaturated law"
+TUNING_LINEARISATION = ("; the tuning law has measured no roll there: its linearisation is the tank at its own "
+                        "frequency (no stiffness added)")
+# the names of a column's components (models.coupled.CONTROLLED_COMPONENTS), the controller's after roll and tank
+CLOSED_LOOP_COMPONENTS = (("roll", "tank", "roll_rate", "tank_rate", "pump_lagged_pressure", "pump_applied_command")
+                          + tuple(f"pump_queued_command_{k + 1}" for k in range(active_tank.MAX_DELAY_SAMPLES)))
+
+
+def closed_loop_components(model: CoupledModel) -> list[int]:
+    """The components of the closed loop's variational columns that the model's controller uses (indices into
+    CLOSED_LOOP_COMPONENTS): roll, the tank and their rates, the lagged pressure only with a lag, the applied
+    command, and the delay queue's first ``delay_samples`` rows. The others are not read (the lag's row is the
+    applied command without a lag; the queue's further rows are left alone), so the monodromy on the used ones
+    is the closed loop's."""
+    controller = model.tank.controller
+    dynamic = list(active_tank.DYNAMIC_ROWS)
+    used = [0, 1, 2, 3] + ([4 + dynamic.index(active_tank.X_ACTUATOR)] if controller.lag > 0 else [])
+    used.append(4 + dynamic.index(active_tank.X_APPLIED))
+    used += [4 + dynamic.index(active_tank.X_QUEUE + k) for k in range(controller.delay_samples)]
+    return used
+
+
+def closed_loop_steps(model: CoupledModel, p: np.ndarray, minimum: int = MONODROMY_STEPS) -> int:
+    """Steps per encounter period of an active tank's Floquet map: the smallest multiple of MONODROMY_STEPS, at
+    least ``minimum``, whose step is at most the controller's sample_interval at the longest encounter period
+    of the points ``p`` (the coarse monodromy step of a passive map would sample far slower than asked)."""
+    longest = 2 * math.pi / float(np.min(p[kernel.P_OMEGA]))
+    multiples = math.ceil(longest / (MONODROMY_STEPS * model.tank.controller.sample_interval) - 1e-9)
+    steps = MONODROMY_STEPS * max(multiples, 1)
+    while steps < minimum:
+        steps += MONODROMY_STEPS
+    return steps
+
+
+_CLOSED_LOOP: dict = {}
+
+
+def closed_loop_kernels(model: CoupledModel):
+    """(variational right-hand side, update) of an active tank's closed loop about the upright orbit: the exact
+    restoring's own form (``kernel.tabulated_controlled_variational_rhs``, compiled once per hull in a session)
+    or the generic one of the controlled polynomial kernel, and ``kernel.controlled_variational_update``."""
+    rhs = right_hand_sides(model)[0]
+    if id(rhs) not in _CLOSED_LOOP:
+        exact = getattr(rhs, "controlled", None) is not None
+        variational = (kernel.tabulated_controlled_variational_rhs(model.restoring.tabulated()) if exact
+                       else kernel.controlled_variational_form(kernel.controlled_coupled_rhs))
+        _CLOSED_LOOP[id(rhs)] = (variational, rhs)  # rhs kept: its id stays its own
+    return _CLOSED_LOOP[id(rhs)][0], kernel.controlled_variational_update
+
+
+def closed_loop_monodromy(model: CoupledModel, p: np.ndarray, orbit: np.ndarray, steps: int,
+                          kernels=None) -> tuple[np.ndarray, dict]:
+    """The monodromy matrices (n, 4 + n_c, 4 + n_c) of an active tank's closed loop about the upright ``orbit``
+    (N_STATE, n) over one encounter period at ``steps`` per period (point x component x column, the components
+    :func:`closed_loop_components`, pressures in units of the pump's largest pressure: the multipliers are the
+    same in any units), and the attributes that say how it was run. The controller starts idle and samples
+    every k steps, k a divisor of ``steps`` (:func:`prepare_sampling`): the sampling repeats with the period.
+    ``kernels``: (variational, update) in place of :func:`closed_loop_kernels`'."""
+    n = p.shape[1]
+    sampling = prepare_sampling(model, p, steps)
+    used = closed_loop_components(model)
+    y0 = np.zeros((kernel.controlled_variational_width(len(used)), n))
+    y0[:kernel.N_STATE] = orbit
+    initial_controller_states(p, kernel.P_CONTROLLER, kernel.N_STATE, y0)
+    for c, component in enumerate(used):
+        y0[kernel.N_CONTROLLED_STATE + kernel.CONTROLLED_COMPONENTS * c + component] = 1.0
+    variational, update = kernels if kernels is not None else closed_loop_kernels(model)
+    period = batch.integrate_batch(variational, y0, p, p[kernel.P_OMEGA], steps_per_period=steps, periods=1,
+                                   record_periods=0, angle_index=1, capsize_angle=np.full(n, np.inf), update=update)
+    columns = period.final[kernel.N_CONTROLLED_STATE:].reshape(len(used), kernel.CONTROLLED_COMPONENTS, n)
+    monodromy = np.transpose(columns[:, used], (2, 1, 0))  # point x component x column
+    linearisation = CLOSED_LOOP_LINEARISATION + (TUNING_LINEARISATION if model.tank.controller.law == "tuning" else "")
+    return monodromy, {"closed_loop": linearisation, "closed_loop_size": len(used),
+                       "closed_loop_components": " ".join(CLOSED_LOOP_COMPONENTS[c] for c in used),
+                       "closed_loop_steps": f"settling and monodromy at the smallest multiple of {MONODROMY_STEPS} "
+                                            "steps per period whose step is at most the controller's sample_interval "
+                                            "at the grid's longest encounter period",
+                       **sampling}
 
 
 def upright_response(model: CoupledModel, p: np.ndarray, settle_periods: int = SETTLE_PERIODS,
