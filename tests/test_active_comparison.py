@@ -66,7 +66,9 @@ def test_beats_and_loses_are_the_cells_where_the_states_differ_against_the_passi
                                       ~bad & np.isin(state, (UNSTABLE, CAPSIZED)))
     assert (comparison["beats_passive"].sel(tank="none") == 0).all()
     beats = int(comparison["beats_passive"].sel(tank="lyapunov").sum())
-    assert f"lyapunov: stable in {beats} of 4 cells where the passive tank is not" in comparison.attrs["verdict"]
+    loses = int(comparison["loses_to_passive"].sel(tank="lyapunov").sum())
+    assert (f"lyapunov: stable in {beats} of the passive tank's {int(bad.sum())} unstable or capsized cells, "
+            f"unstable in {loses} cells where the passive tank is stable") in comparison.attrs["verdict"]
 
 
 def test_on_the_default_ship_the_lyapunov_law_stops_roll_the_passive_tank_leaves(comparison):
@@ -96,3 +98,32 @@ def test_the_report_section_shows_each_variant_and_the_verdict(models, compariso
     summary = report_summary(study, active=comparison)
     assert summary["active_unstable_area_lyapunov"] == float(comparison["unstable_area"].sel(tank="lyapunov"))
     assert "were not compared" in page_text(Page(render_report(study)).sections["active"])
+
+
+def test_the_report_shows_every_law_in_irregular_seas_when_the_study_ran_them(models, comparison):
+    """``report --active --irregular``: section 7's study over every variant, and section 8 its table with the
+    pump's numbers (a tiny study: the table's rows, not the probabilities, are under test)."""
+    import warnings
+
+    from shiproll.interfaces.report import render_report
+    from shiproll.studies import irregular
+    from shiproll.studies.active_comparison import irregular_variants
+    from shiproll.studies.report import report_study
+
+    from test_report import Page, page_text
+
+    model_file, with_tank, bare = models
+    variants = irregular_variants(tank_variants(with_tank, bare))
+    assert list(variants) == ["without_tank", "with_tank", "roll-rate", "lyapunov", "tuning"]
+    settings = irregular.IrregularSettings(duration=40.0, ramp=5.0, realizations=2, components=15, lost_energy=0.05,
+                                           steps_per_period=8, exposure=40.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # few components, a short record: the test wants it small
+        result = irregular.band_study(variants, settings, froude_numbers=[0.3], heights=[2.0])
+    study = report_study(model_file, resolved=with_tank, ratios=RATIOS, amplitudes=AMPLITUDES)
+    text = page_text(Page(render_report(study, irregular=result, active=comparison)).sections["active"])
+    assert "In irregular seas" in text
+    for name in ("without tank", "with tank", "roll-rate", "lyapunov", "tuning"):
+        assert name in text
+    assert np.isnan(result["pump_energy_per_hour_mean"].sel(tank="with_tank").values).all()
+    assert (result["pump_energy_per_hour_mean"].sel(tank="lyapunov").values >= 0).all()

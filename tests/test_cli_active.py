@@ -99,7 +99,6 @@ def test_map_reports_the_pump_over_its_stable_and_unstable_cells(capsys, tmp_pat
     ("simulate", ("--tank", "none", "--controller", "lyapunov"), ("--controller", "tank")),
     ("map", ("--tank", "none", "--controller", "roll-rate"), ("--controller", "tank")),
     ("simulate", ("--pump-max-power", "3000"), ("--pump-max-power", "active controller", "passive")),
-    ("map", ("--controller", "lyapunov", "--method", "floquet"), ("--method floquet", "time-domain")),
     ("irregular", ("--tank", "none", "--controller", "lyapunov", *IRREGULAR_RUN), ("--controller", "tank")),
     ("irregular", ("--controller", "lyapunov", "--pump-max-power", "-5", *IRREGULAR_RUN), ("--pump-max-power",)),
 ])
@@ -126,3 +125,13 @@ def test_irregular_map_reports_the_pump_per_tank(capsys):
     assert s["controller"] == "lyapunov"
     with_tank = s["pump"]["with tank"]
     assert 0 < with_tank["pump_power_max_kw"] <= POWER_LIMIT * (1 + 1e-9)
+
+
+def test_a_floquet_map_of_an_active_tank_is_the_closed_loops(capsys, tmp_path):
+    out = tmp_path / "closed.nc"
+    code, stdout, err = run(capsys, "map", "--preset", "trawler", "--controller", "lyapunov", "--method", "floquet",
+                            "--frequency-ratio", "2.2:2.4:2", "--wave-amplitude", "0.8:0.8:1", "--out", str(out), "--json")
+    assert code == 0, err
+    assert json.loads(stdout)["controller"] == "lyapunov"
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert "unsaturated law" in ds.attrs["closed_loop"] and ds.attrs["closed_loop_size"] > 4

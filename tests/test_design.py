@@ -586,10 +586,16 @@ def test_the_active_design_summary_and_command(capsys, active_searches):
      ("controller.damping_gain", "roll-rate")),
     ('[controller]\nlaw = "lyapunov"\n', '"controller.damping_gain" = [-1.0, 1.0e6]\n', ("damping_gain", "-1")),
     ('[controller]\nlaw = "lyapunov"\n', "max_pump_power = -3.0\n", ("max_pump_power", "> 0")),
-    ('[controller]\nlaw = "lyapunov"\n', "", ("floquet", "time-domain")),  # the design's default method
 ])
 def test_bad_active_design_configs_are_one_line_errors(capsys, tmp_path, extra, design, words):
     path = tmp_path / "active.toml"
     path.write_text(f'preset = "trawler"\n{extra}{GRID}{TWO_DESIGNS}{design}'.replace(
         "[grid]", '[map]\nmethod = "time-domain"\n[grid]' if design else "[grid]"))
     one_line_error(*run(capsys, "design", path, "--json"), *words)
+
+
+def test_a_power_limit_needs_the_time_domain_maps(capsys, tmp_path):
+    """An active tank's Floquet maps are the closed loop's, but they have no pump power to hold to a limit."""
+    path = tmp_path / "active.toml"
+    path.write_text(f'preset = "trawler"\n[controller]\nlaw = "lyapunov"\n{GRID}{TWO_DESIGNS}max_pump_power = 2000.0\n')
+    one_line_error(*run(capsys, "design", path, "--json"), "max_pump_power", "time-domain", "floquet")

@@ -615,7 +615,10 @@ def test_a_sweep_of_laws_and_pump_limits_stores_the_pump(folder):
     assert np.isnan(passive["pump_power_max"].values).all() and np.isnan(passive["largest_pump_power"].values).all()
     power = active["largest_pump_power"].values
     assert np.all(power <= np.array([1500.0, 4000.0]) * (1 + 1e-9))
-    assert power[1] > 1500.0  # the higher limit lets the pump work harder: each task has its own limit
+    # the law stops the roll from the initial heel: the pump works hardest at the start (its whole-run peak), where
+    # the higher limit lets it work harder: each task has its own limit
+    peak = active["pump_power_peak"].max(dim=("wave_amplitude", "frequency_ratio")).values
+    assert np.all(peak <= np.array([1500.0, 4000.0]) * (1 + 1e-9)) and peak[1] > 1500.0
     # the task's numbers are its map's stable and unstable cells, recomputed from the store
     for k in range(2):
         cell = active.isel({"controller.max_power": k})
@@ -630,9 +633,6 @@ def test_a_sweep_of_laws_and_pump_limits_stores_the_pump(folder):
     ('"controller.law" = ["lyapunov", "pid"]', "", ("controller.law", "pid")),
     ('"controller.law" = [1, 2]', "", ("controller.law", "law names")),
     ('"controller.damping_gain" = [-1.0, 1.0]', "", ("damping_gain", "-1")),
-    ('"controller.law" = ["passive", "lyapunov"]', '[map]\nmethod = "floquet"\n', ("floquet", "time-domain")),
-    ('"waves.froude_number" = [0.2]', '[controller]\nlaw = "roll-rate"\n[map]\nmethod = "floquet"\n',
-     ("floquet", "time-domain")),
 ])
 def test_controller_sweep_keys_are_checked_on_load(folder, sweep, extra, words):
     path = folder / "bad_active.toml"

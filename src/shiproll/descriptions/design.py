@@ -39,8 +39,9 @@ max_pump_power = 2000.0       [W] the power limit: a design whose maps' largest 
 [controller]                  the active tank's law, pump and gains every design starts from (its keys replace
                               those of the model file's [controller]; ``shiproll.descriptions.controller``)
 
-A bound [lo, hi] with lo = hi fixes that parameter. An active tank is mapped in the time domain ([map] method =
-"time-domain"): the closed-loop Floquet map is another change. The deadweight limit is a fluid-mass ratio
+A bound [lo, hi] with lo = hi fixes that parameter. An active tank's Floquet maps are the closed loop's (docs/theory.md
+section 15.7); its pump's power, and so ``max_pump_power``, needs the time domain ([map] method = "time-domain"). The
+deadweight limit is a fluid-mass ratio
 (not tonnes) because the designs are stated in fluid-mass ratio; ``shiproll design`` prints the
 fluid mass in tonnes beside it.
 """
@@ -223,9 +224,12 @@ def _controller_bounds(raw: dict, controller, where: str) -> tuple:
     return tuple(out)
 
 
-def _max_pump_power(raw, controller, where: str) -> float | None:
+def _max_pump_power(raw, controller, where: str, method: str) -> float | None:
     if raw is None:
         return None
+    if method != "time-domain":  # a Floquet or irregular map has no steady pump power to hold to the limit
+        raise ShiprollInputError(f"{where} max_pump_power: expected the time-domain maps ([map] method = "
+                                 f"\"time-domain\"), whose pump power it limits, received method {method!r}")
     if not (_number(raw) and raw > 0):
         raise ShiprollInputError(f"{where} max_pump_power: expected a power > 0 W, received {raw!r}")
     if controller is None or not controller.active:
@@ -288,7 +292,7 @@ def load_design_config(path) -> DesignConfig:
     controller = base.tank.controller
     config = DesignConfig(model, bounds, float(limit), speeds, objective, points, refine,
                           _controller_bounds(controller_raw, controller, where),
-                          _max_pump_power(table.get("max_pump_power"), controller, where))
+                          _max_pump_power(table.get("max_pump_power"), controller, where, model.method))
     coarse = tuple((config.sweep_key(name), config.coarse_values(name)) for name in config.names)
     return replace(config, sweep=replace(model, parameters=(*coarse, (FROUDE_KEY, speeds))))
 

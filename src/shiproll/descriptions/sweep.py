@@ -34,8 +34,8 @@ Keys that can be swept:
   number there (after the config's [simulation] is applied), e.g. ``ship.roll_damping_ratio``.
 
 A config may also hold a [controller] table: its keys replace those of the model file's [controller] (the
-law and pump every task starts from). An active tank (any task's law other than passive) is mapped in the
-time domain only: the closed-loop Floquet map is another change.
+law and pump every task starts from). An active tank's Floquet map is the closed loop's
+(``shiproll.studies.coupled.floquet_map``, docs/theory.md section 15.7): the pump's numbers need the time domain.
 """
 
 import copy
@@ -324,10 +324,6 @@ def sweep_config_from(data: dict, path: Path, default_method: str = "time-domain
             raise ShiprollInputError(f"{path} [sweep]: unknown key {key!r}{why}; expected one of {allowed}")
         values = _values(key, raw, path)
         parameters.append((key, values))
-    if method == "floquet" and active_somewhere(base, parameters):
-        raise ShiprollInputError(f"{path} [map] method: \"floquet\" maps a passive tank only (the closed-loop Floquet "
-                                 f"map of an active tank is built by another change); give method = \"time-domain\" "
-                                 f"for the [controller] law or the swept controller.law")
     config = SweepConfig(path, path.read_text(), source, model_path, model_data, tuple(parameters), method,
                          _hull_text(base, model_data, model_path), _hydrodynamics_sha256(base), irregular)
     for key, values in parameters:

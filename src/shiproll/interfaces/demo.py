@@ -22,6 +22,7 @@ from shiproll.interfaces.report import write_report
 from shiproll.interfaces.summary import dataset_summary
 from shiproll.models.hydrostatics import hydrostatics
 from shiproll.models.roll import NonlinearRollModel, RollExcitation
+from shiproll.studies.active_comparison import irregular_variants, tank_variants
 from shiproll.studies.coupled import CAPSIZED, UNSTABLE, resolve_model, simulate, stability_map
 from shiproll.studies.coupled_design import resolved_with, without_tank
 from shiproll.studies.design import design_search, design_summary
@@ -146,10 +147,11 @@ def _demo_here(out: Path, quick: bool, progress, beside) -> list[tuple[Path, str
 
     coupled, report, models = _coupled_part(out, keep, stage, quick)
     design = _design_part(out, keep, progress)
-    with stage("irregular seas (a small run)") as cb:
-        irregular, irregular_summary = _irregular_part(out, keep, models, cb)
+    variants = tank_variants(models["with_tank"], models["without_tank"])  # no tank, passive, each pump law
+    with stage("irregular seas (a small run, every tank and law)") as cb:
+        irregular, irregular_summary = _irregular_part(out, keep, irregular_variants(variants), cb)
     with stage("active tanks: each law against the passive tank") as cb:
-        active, active_summary = _active_part(out, keep, models, cb)
+        active, active_summary = _active_part(out, keep, variants, cb)
     keep(write_report(report, out / "report.html", design, irregular=irregular, active=active),
          "the report of the coupled model file: ship and hull data, GZ on the wave, Mathieu chart, maps with and without "
          "the tank, the tank's response, a small tank design search, a small irregular-sea run, the active tanks' "
@@ -273,13 +275,13 @@ def _irregular_part(out: Path, keep, models: dict, progress) -> tuple:
 DEMO_ACTIVE = {"froude_number": 0.3, "frequency_ratio": (1.8, 2.8, 6), "wave_amplitude": (0.2, 1.2, 5)}
 
 
-def _active_part(out: Path, keep, models: dict, progress) -> tuple:
-    """The comparison above: its Dataset (for the report) and summary."""
-    from shiproll.studies.active_comparison import controller_comparison, tank_variants
+def _active_part(out: Path, keep, variants: dict, progress) -> tuple:
+    """The comparison above (``variants`` of ``studies.active_comparison.tank_variants``): its Dataset (for the
+    report) and summary."""
+    from shiproll.studies.active_comparison import controller_comparison
 
     d = DEMO_ACTIVE
-    ds = controller_comparison(tank_variants(models["with_tank"], models["without_tank"]),
-                               np.linspace(*d["frequency_ratio"]), np.linspace(*d["wave_amplitude"]),
+    ds = controller_comparison(variants, np.linspace(*d["frequency_ratio"]), np.linspace(*d["wave_amplitude"]),
                                d["froude_number"], math.pi, progress=progress)
     keep(figures.controller_comparison(ds, out / "active_tanks.png"),
          f"no tank, the passive tank and each pump law on one grid at Fn {d['froude_number']:g}, with the pump's energy")

@@ -679,7 +679,31 @@ def _irregular_section(ds, figure) -> str:
     return intro + _html_table(header, rows) + shown
 
 
-def _active_section(ds, figure) -> str:
+def _active_irregular_table(irregular) -> str:
+    """Section 8's irregular seas: each tank and law of section 7's study with the pump's numbers, where that
+    study ran the laws (``shiproll report --active --irregular``)."""
+    from shiproll.studies.pump import has_pump
+
+    if irregular is None or not has_pump(irregular):
+        return ""
+    threshold = float(irregular["threshold"][0])
+    header = ["Fn", "H_s [m]", "tank", f"P(|roll| > {threshold:g} deg)", "roll std [deg]", "pump power [kW]",
+              "energy per hour [kWh]", "steps at a limit"]
+    rows = []
+    for fn in irregular["froude_number"].values:
+        for i in range(irregular.sizes["sea"]):
+            for tank in irregular["tank"].values:
+                d = irregular.sel(tank=tank, froude_number=fn).isel(sea=i)
+                rows.append([f"{float(fn):g}", f"{float(d['significant_height']):g}", str(tank).replace("_", " "),
+                             _percent(float(d["exceedance_probability"][0])), f"{float(d['roll_std'].mean()):.3g}",
+                             _cell(float(d["pump_power_max"].max()), 1e-3), _cell(float(d["pump_energy_per_hour_mean"])),
+                             _percent(float(d["pump_saturated_fraction_mean"]))])
+    return (_p("<h3>In irregular seas</h3><p>Section 7's seas, every tank and law meeting the same realizations: the "
+               "probability of exceeding the first threshold within the exposure, the roll's standard deviation, the "
+               "pump's largest power over the records and its mean energy per hour.</p>") + _html_table(header, rows))
+
+
+def _active_section(ds, figure, irregular=None) -> str:
     if ds is None:
         return ("<p>Active tanks were not compared for this report (no tank, the passive tank and the same tank with "
                 "a pump driven by each law on one grid: <code>shiproll report ... --active</code>).</p>")
@@ -710,8 +734,9 @@ def _active_section(ds, figure) -> str:
     shown = figure(figures.controller_comparison_figure(ds),
                    "Left: the unstable and capsized cells of each variant; right: the unstable area each leaves and "
                    "the energy its pump draws per hour (the peak power marked).", "active tank comparison")
-    return intro + _html_table(header, rows) + _p(f"<p>Where the active tank beats the passive one and where it does "
-                                                   f"not: {_e(ds.attrs['verdict'])}.</p>") + shown
+    return (intro + _html_table(header, rows) + _p(f"<p>Where the active tank beats the passive one and where it "
+                                                    f"does not: {_e(ds.attrs['verdict'])}.</p>") + shown
+            + _active_irregular_table(irregular))
 
 
 def render_report(study, design=None, title: str | None = None, irregular=None, active=None) -> str:
@@ -748,7 +773,7 @@ def render_report(study, design=None, title: str | None = None, irregular=None, 
     bodies = {"ship": _ship_section(study), "hydrostatics": _hydrostatics_section(study, figure),
               "mathieu": _mathieu_section(study, figure), "maps": _maps_section(study, figure),
               "tank": _tank_section(study, figure), "design": _design_section(design, figure, study.maps),
-              "irregular": _irregular_section(irregular, figure), "active": _active_section(active, figure)}
+              "irregular": _irregular_section(irregular, figure), "active": _active_section(active, figure, irregular)}
     # a section with nothing to show says so in the contents already
     empty = {"design": "not run" if design is None else "", "tank": "no tank" if study.tank is None else "",
              "irregular": "not run" if irregular is None else "", "active": "not run" if active is None else ""}

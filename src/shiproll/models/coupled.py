@@ -689,7 +689,7 @@ def tabulated_controlled_variational(t, y, dydt, p, table, level_low, inverse_le
     w = np.empty((N_SCRATCH, m))
     rate = np.empty((N_CONTROLLED_STATE, m))
     _trigonometry(t, base, p, w)
-    controller_rates(base, rate, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE)
+    controller_rates(base, rate, p, P_CONTROLLER, N_STATE, w, S_PUMP_FORCE, S_TAN_TAU)
     roll_stiffness = np.empty(m)
     tabulated_restoring_into(base, p, w, roll_stiffness, table, level_low, inverse_level_step, level_step, heel_step,
                              x, weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
@@ -708,7 +708,7 @@ def tabulated_controlled_variational(t, y, dydt, p, table, level_low, inverse_le
         row = N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * c
         _controlled_shift_along(base, y, row, p, shifted)
         _roll_and_tank_trigonometry(shifted, p, rolled)
-        controller_rates(shifted, shifted_rate, p, P_CONTROLLER, N_STATE, rolled, S_PUMP_FORCE)
+        controller_rates(shifted, shifted_rate, p, P_CONTROLLER, N_STATE, rolled, S_PUMP_FORCE, S_TAN_TAU)
         for i in range(m):
             rolled[S_RESTORING + 1, i] = w[S_RESTORING + 1, i] + roll_stiffness[i] * VARIATIONAL_STEP * y[row, i]
         accelerations(shifted, shifted_rate, p, rolled)

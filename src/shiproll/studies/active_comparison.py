@@ -36,6 +36,14 @@ def tank_variants(with_tank: CoupledModel, bare: CoupledModel, laws=ACTIVE_LAWS)
     return variants
 
 
+def irregular_variants(variants: dict) -> dict:
+    """The variants of :func:`tank_variants` under the tank labels of ``shiproll.studies.irregular.band_study``
+    (``without_tank`` the bare ship, ``with_tank`` the passive tank, then the laws), for one irregular-sea study
+    in which every variant meets the same realizations."""
+    names = {"none": "without_tank", "passive": "with_tank"}
+    return {names.get(name, name): model for name, model in variants.items()}
+
+
 def controller_comparison(variants: dict, ratios, amplitudes, froude_number: float, heading: float, *, run=None,
                           progress=None) -> xr.Dataset:
     """Limits-of-stability maps of every variant (:func:`tank_variants`) on one grid, joined on a ``tank``
@@ -120,16 +128,24 @@ def verdict(ds: xr.Dataset) -> str:
     if "beats_passive" not in ds:
         return "no passive tank in the comparison"
     parts = []
-    cells = ds["state"].isel(tank=0).size
+    passive_bad = int(np.isin(ds["state"].sel(tank="passive").values, (UNSTABLE, CAPSIZED)).sum())
     for name in ds["tank"].values:
-        if name in ("none", "passive") or np.isnan(float(ds["largest_pump_power"].sel(tank=name))):
+        if name in ("none", "passive"):
             continue
         beats = int(ds["beats_passive"].sel(tank=name).sum())
         loses = int(ds["loses_to_passive"].sel(tank=name).sum())
-        power = float(ds["largest_pump_power"].sel(tank=name))
-        peak = float(ds["peak_pump_power"].sel(tank=name))
-        energy = float(ds["mean_pump_energy_per_hour"].sel(tank=name))
-        parts.append(f"{name}: stable in {beats} of {cells} cells where the passive tank is not, unstable in {loses} "
-                     f"where it is stable; pump power at most {power / 1e3:.3g} kW steady, {peak / 1e3:.3g} kW from the "
-                     f"start, mean {energy:.3g} kWh per hour")
+        parts.append(f"{name}: stable in {beats} of the passive tank's {passive_bad} unstable or capsized cells, "
+                     f"unstable in {loses} cells where the passive tank is stable; pump power at most "
+                     f"{_kw(float(ds['largest_pump_power'].sel(tank=name)))} kW steady and "
+                     f"{_kw(float(ds['peak_pump_power'].sel(tank=name)))} kW from the start, "
+                     f"{_kwh(float(ds['mean_pump_energy_per_hour'].sel(tank=name)))} kWh per hour on average")
     return "; ".join(parts)
+
+
+def _kw(watts: float) -> str:
+    """[W] as kW for the verdict: below half a watt the pump is idle (0)."""
+    return "-" if not np.isfinite(watts) else ("0" if watts < 0.5 else f"{watts / 1e3:.3g}")
+
+
+def _kwh(energy: float) -> str:
+    return "-" if not np.isfinite(energy) else ("0" if energy < 5e-4 else f"{energy:.3g}")

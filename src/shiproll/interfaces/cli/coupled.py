@@ -334,15 +334,6 @@ def simulate_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_da
     _emit(summary, as_json)
 
 
-def _check_floquet(model) -> None:
-    """--method floquet takes the passive tank only (the closed-loop map, the controller's states in the variational
-    equation, is another change of issue 19)."""
-    if model.tank is not None and model.tank.active:
-        raise ShiprollInputError(f"--method floquet: the closed-loop Floquet map of an active tank (the controller's "
-                                 f"states in the variational equation) is built by another change; use --method "
-                                 f"time-domain with --controller {model.tank.controller.law}, or --controller passive")
-
-
 def _resolved(model):
     """The runnable model, a Capytaine run for its hydrodynamic table said on stderr with its progress."""
     from shiproll.studies.coupled import resolve_model
@@ -391,8 +382,6 @@ def map_command(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping
 
     model, room = _model(config, preset, tank, tank_tuning, tank_mass_ratio, tank_damping, froude_number, restoring,
                          heading_deg, radiation, controller, _pump_flags(pump_max_pressure, pump_max_flow, pump_max_power))
-    if method == "floquet":
-        _check_floquet(model)
     ratios = _axis(frequency_ratio, "--frequency-ratio", model.grid[0], gt=0)
     amplitudes = _axis(wave_amplitude, "--wave-amplitude", model.grid[1], ge=0)
     outputs_ready()

@@ -103,6 +103,10 @@ def report_command(config, preset, frequency_ratio, wave_amplitude, method, desi
         with_tank = _resolved(model)
         models = {"with_tank": with_tank, "without_tank": resolved_with(with_tank, without_tank(model))} \
             if model.tank is not None else {"without_tank": resolve_model(model)}
+        if active:  # every law meets the same seas, for section 8's exceedance table
+            from shiproll.studies.active_comparison import irregular_variants, tank_variants
+
+            models = irregular_variants(tank_variants(models["with_tank"], models["without_tank"]))
         with _progress_factory()("irregular seas") as callback:
             irregular_result = band_study(models, irregular_settings, progress=callback)
     active_result = None
