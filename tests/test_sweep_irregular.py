@@ -238,3 +238,22 @@ def test_a_sea_beyond_the_breaking_limit_is_refused(folder, capsys):
     with pytest.raises(ShiprollInputError, match="breaking limit"):
         sw.run_sweep(load_sweep_config(path), folder / "breaking.zarr")
     assert not (folder / "breaking.zarr").exists()
+
+
+def test_an_irregular_sweep_of_laws_stores_the_pumps_numbers_over_the_records(folder):
+    """`"controller.law"` in an irregular sweep: an active task's pump numbers are those of its irregular study's
+    records (every sea state), a passive task's NaN."""
+    from shiproll.studies.pump import pump_over_cells
+
+    config = load_sweep_config(write(folder, "laws.toml", table(), sweep='"controller.law" = ["passive", "lyapunov"]'))
+    store = sw.run_sweep(config, folder / "laws.zarr").load()
+    passive, active = (store.sel({"controller.law": law}) for law in ("passive", "lyapunov"))
+    assert np.isnan(float(passive["largest_pump_power"])) and np.isnan(float(passive["mean_pump_energy_per_hour"]))
+    task = next(t for t in sw.sweep_tasks(config) if dict(t.values)["controller.law"] == "lyapunov")
+    model_file, model, _, _ = sw.task_model(config, task)
+    ds = irregular_study({"design": model}, list(config.irregular.seas), [model_file.encounter.froude_number],
+                         math.pi, sw.irregular_settings(config), run=model_file.run).isel(tank=0, froude_number=0)
+    over = pump_over_cells(ds)
+    assert float(active["largest_pump_power"]) == over["pump_power_max"] > 0
+    assert float(active["mean_pump_energy_per_hour"]) == over["pump_energy_per_hour"]
+    assert float(active["mean_pump_saturated_fraction"]) == over["pump_saturated_fraction"]

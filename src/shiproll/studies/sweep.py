@@ -115,8 +115,9 @@ _IRREGULAR_TASK = {
     "weighted_capsize_probability": ("f8", "sum_i w_i of the sea states' capsize probabilities", "1"),
     "failed_fraction": ("f8", "share of the task's realizations that failed numerically (no trial)", "1"),
 }
-# an active tank's numbers per task (``shiproll.studies.pump``: over the map's stable and unstable cells), NaN where the
-# task's tank is passive or absent; in a store whose sweep has an active tank in some task (``_active``)
+# an active tank's numbers per task (``shiproll.studies.pump``: over the map's stable and unstable cells, or an irregular
+# task's records of every sea state), NaN where the task's tank is passive or absent; in a store whose sweep has an
+# active tank in some task (``_active``)
 PUMP_TASK_VARIABLES = {
     "largest_pump_power": ("f8", "largest pump power |dp Q| over the map's stable and unstable cells (NaN: no active "
                                  "tank)", "W"),
@@ -156,12 +157,11 @@ IRREGULAR_TASK_VARIABLES = {**_FEASIBLE, **_IRREGULAR_TASK, **{k: TASK_VARIABLES
 
 
 def task_variables(config: SweepConfig) -> dict:
-    """The one-number-per-task variables of the config's method: :data:`TASK_VARIABLES` for the maps (with
-    :data:`PUMP_TASK_VARIABLES` where a task has an active tank), :data:`IRREGULAR_TASK_VARIABLES` for irregular
-    seas."""
-    if config.method == IRREGULAR:
-        return IRREGULAR_TASK_VARIABLES
-    return {**TASK_VARIABLES, **PUMP_TASK_VARIABLES} if _active(config) else TASK_VARIABLES
+    """The one-number-per-task variables of the config's method: :data:`TASK_VARIABLES` for the maps,
+    :data:`IRREGULAR_TASK_VARIABLES` for irregular seas, with :data:`PUMP_TASK_VARIABLES` where a task has an
+    active tank."""
+    own = IRREGULAR_TASK_VARIABLES if config.method == IRREGULAR else TASK_VARIABLES
+    return {**own, **PUMP_TASK_VARIABLES} if _active(config) else own
 
 
 def _active(config: SweepConfig) -> bool:
@@ -386,6 +386,8 @@ def _irregular_numbers(config: SweepConfig, runnable, model: ModelFile) -> tuple
     numbers = {"weighted_exceedance_probability": weighted[0], "weighted_exceedance_low": weighted[1],
                "weighted_exceedance_high": weighted[2], "weighted_capsize_probability": capsize,
                "failed_fraction": float(per_sea["failed"].sum() / total)}
+    if _active(config):  # the pump over every record of every sea state
+        numbers.update(_pump_numbers(ds.isel(at)))
     return per_sea, numbers
 
 
