@@ -332,3 +332,16 @@ def test_the_energy_drawn_counts_driving_not_braking_and_the_work_both():
     braking = _rates(pump, flow_to_port, -3000.0, 0.0)
     assert braking[at.X_WORK] == pytest.approx(-3000.0 * flow, rel=1e-14)
     assert braking[at.X_ENERGY] == 0.0
+
+
+def test_the_tuning_law_starts_passive_at_the_tanks_own_frequency_over_r():
+    """Before it has measured a roll, the tuning law's frequency is w_t / r: it adds no stiffness (a tank at
+    its own frequency), whatever r."""
+    ratio = 1.3
+    controller, c, _ = _block("tuning", tuning_ratio=ratio)
+    column = _roll_tank_column(controller)
+    y = np.zeros((k.N_CONTROLLED_STATE, 1))
+    at.initial_controller_states(column, k.P_CONTROLLER, k.N_STATE, y)
+    frequency = y[k.N_STATE + at.X_FREQUENCY, 0]
+    assert frequency == pytest.approx(math.sqrt(c["c_tt"] / c["a_tt"]) / ratio, rel=1e-14)
+    assert at.command(column, k.P_CONTROLLER, 0, at.TUNING, 0.0, 0.0, 0.05, 0.0, frequency) == pytest.approx(0.0, abs=1e-9)
