@@ -345,3 +345,24 @@ def test_the_tuning_law_starts_passive_at_the_tanks_own_frequency_over_r():
     frequency = y[k.N_STATE + at.X_FREQUENCY, 0]
     assert frequency == pytest.approx(math.sqrt(c["c_tt"] / c["a_tt"]) / ratio, rel=1e-14)
     assert at.command(column, k.P_CONTROLLER, 0, at.TUNING, 0.0, 0.0, 0.05, 0.0, frequency) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_lag_far_below_the_step_is_run_as_none_and_says_so(default_model):
+    """RK4 cannot integrate a 5 ms lag at a map's 0.07-0.1 s step (it diverges): it runs as the pump following its
+    command at once, with a warning, and gives the lag-free run's numbers."""
+    from shiproll.studies.coupled import simulate
+
+    fast = _with_controller(default_model, Controller("roll-rate", lag=0.005))
+    none = _with_controller(default_model, Controller("roll-rate", lag=0.0))
+    with pytest.warns(UserWarning, match="lag: 0.005 s is below half the run's step"):
+        run = simulate(fast, 2.3, 1.0, 0.3, math.pi, duration=60.0)
+    assert run.attrs["state"] != "failed"
+    np.testing.assert_array_equal(run["roll"].values, simulate(none, 2.3, 1.0, 0.3, math.pi, duration=60.0)["roll"].values)
+
+
+def test_a_sample_interval_beyond_the_encounter_period_is_refused(default_model):
+    from shiproll.studies.coupled import simulate
+
+    slow = _with_controller(default_model, Controller("roll-rate", sample_interval=30.0, source="m.toml [controller]"))
+    with pytest.raises(ShiprollInputError, match=r"m.toml \[controller\]: sample_interval: expected at most"):
+        simulate(slow, 2.3, 1.0, 0.3, math.pi, duration=60.0)

@@ -197,3 +197,15 @@ def test_the_closed_loops_steps_put_a_step_within_the_sample_interval_at_the_lon
     assert settings["monodromy_steps_per_period"] == settings["settle_steps_per_period"] == steps
     assert ds.attrs["controller"] == "roll-rate"
     assert 0.05 / 1.5 <= ds.attrs["controller_sample_interval_min"] <= ds.attrs["controller_sample_interval_max"] <= 0.075
+
+
+def test_a_closed_loop_map_refuses_a_sampling_finer_than_it_can_run():
+    from shiproll.descriptions.presets import COUPLED, preset_path
+    from shiproll.errors import ShiprollInputError
+    from shiproll.studies.coupled import floquet_map, resolve_model
+
+    model = resolve_model(load_model_file(preset_path("trawler", COUPLED)))
+    fine = dataclasses.replace(model, tank=dataclasses.replace(
+        model.tank, controller=Controller("lyapunov", sample_interval=1e-6, source="m.toml [controller]")))
+    with pytest.raises(ShiprollInputError, match=r"m.toml \[controller\]: sample_interval: expected at least"):
+        floquet_map(fine, [2.3], [0.8], 0.3, math.pi)

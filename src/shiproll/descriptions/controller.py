@@ -44,7 +44,7 @@ GAINS = {
 PUMP_DEFAULTS = {"max_pressure": 2.0e4, "max_flow": 1.0, "max_power": 1.0e4, "lag": 0.1, "sample_interval": 0.1,
                  "delay_samples": 1}
 CONTROLLER_KEYS = {"law"} | set(PUMP_DEFAULTS) | {key for gains in GAINS.values() for key in gains}
-# a gain's admissible values: (lower bound, strict?)
+# the gains that must be > 0 (the others >= 0; smoothing also <= 1)
 _POSITIVE = {"boundary_layer", "tracking_frequency", "tracking_damping", "tuning_ratio", "smoothing"}
 
 

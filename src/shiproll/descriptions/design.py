@@ -33,8 +33,8 @@ refine = 1                    refinement rounds around the best design (>= 0)
 "controller.damping_gain" = [0.0, 2.0e6]   an active tank's gain (of the law in use) or pump limit
                               (max_pressure, max_flow, max_power) searched within [lo, hi] beside the tank's
                               parameters, any number of them (or as a table: controller = {damping_gain = [...]})
-max_pump_power = 2000.0       [W] the power limit: a design whose maps' largest pump power (over their stable
-                              and unstable cells, at any speed) exceeds it is infeasible (recorded with its
+max_pump_power = 2000.0       [W] the power limit: a design whose maps' largest pump power (of their whole
+                              runs, the start too, over their stable and unstable cells, at any speed) exceeds it is infeasible (recorded with its
                               numbers, not ranked); an active tank only
 [controller]                  the active tank's law, pump and gains every design starts from (its keys replace
                               those of the model file's [controller]; ``shiproll.descriptions.controller``)

@@ -21,7 +21,7 @@ repeats with the encounter period), it reads what a ship measures, the roll angl
 samples later, held between samples (zero-order hold). This is a discrete update of state rows after
 every step (``controller_update``, the integrator's ``update``); the right-hand side reads them.
 
-The laws (docs/theory.md section 15.2), F = b A_r Delta_p the pump's generalised force on tau at small tau:
+The laws (docs/theory.md sections 15.4-15.6), F = b A_r Delta_p the pump's generalised force on tau at small tau:
 
 - ``roll-rate``: Delta_p = K_l (g phi' - tau) - K_d tau' (eq. 15.3): the fluid level driven towards g phi'
   by a proportional-derivative level loop, the fluid's weight on the rising side against the roll velocity;
@@ -33,7 +33,7 @@ The laws (docs/theory.md section 15.2), F = b A_r Delta_p the pump's generalised
   restoring, damping and roll drive and makes the level track tau_d as a second-order system:
   F = c_tt tau + c_t4 phi + b_tt tau' - a_tt (w_c^2 (tau - tau_d) + 2 zeta_c w_c tau');
 - ``tuning`` (eq. 15.7): F = -(a_tt (r w_m)^2 - c_tt) tau, a stiffness added to the fluid's so that the tank's
-  natural frequency is r times the roll frequency w_m measured from the roll's zero up-crossings (each
+  natural frequency is r times the roll frequency w_m measured from the roll's zero crossings (each
   new half-period's estimate weighted by ``smoothing``), the tank's stiffness kept at or above a quarter of
   its own.
 
@@ -89,7 +89,7 @@ X_PEAK_POWER = X_PEAK_FLOW + 1
 N_CONTROLLER_STATES = X_PEAK_POWER + 1
 # the rows a step moves continuously (the others are set by the update, their rates zero)
 CONTINUOUS_ROWS = (X_ACTUATOR, X_ENERGY, X_WORK)
-# the dynamic rows of the closed loop's variational equation (docs/theory.md 15.4)
+# the dynamic rows of the closed loop's variational equation (docs/theory.md 15.7)
 DYNAMIC_ROWS = (X_ACTUATOR, X_APPLIED) + tuple(X_QUEUE + k for k in range(MAX_DELAY_SAMPLES))
 
 # the tuning law keeps the tank's stiffness at least this share of its own
@@ -239,7 +239,6 @@ def _measure_frequency(p, row, i, y, s0, t, phi, interval):
     ``smoothing``."""
     g = row + C_GAINS
     previous = y[s0 + X_PHI_PREVIOUS, i]
-    y[s0 + X_SWING, i] = max(y[s0 + X_SWING, i], abs(phi))
     if previous * phi < 0.0 or (phi == 0.0 and previous != 0.0):
         crossing = t - interval * abs(phi) / (abs(phi) + abs(previous))
         if y[s0 + X_SWING, i] >= p[g + 3, i]:
@@ -250,7 +249,9 @@ def _measure_frequency(p, row, i, y, s0, t, phi, interval):
             y[s0 + X_CROSSING_TIME, i] = crossing
         else:  # a swing within the dead band: the next half period is timed from the next crossing
             y[s0 + X_CROSSING_TIME, i] = -1.0
-        y[s0 + X_SWING, i] = 0.0
+        y[s0 + X_SWING, i] = abs(phi)  # the sample after the crossing starts the next swing
+    else:
+        y[s0 + X_SWING, i] = max(y[s0 + X_SWING, i], abs(phi))
     y[s0 + X_PHI_PREVIOUS, i] = phi
 
 
@@ -266,11 +267,19 @@ def sampling_steps(interval: float, dt, steps_per_period: int | None = None) -> 
     return divisors[np.argmin(np.abs(np.log(divisors[None, :] / wanted[:, None])), axis=1)]
 
 
+# a lag shorter than this share of the step is run as none: RK4 integrates the lag's row stably only for
+# dt < 2.78 T_p, and a pump that fast follows its command within the step anyway
+FAST_LAG = 0.5
+
+
 def set_sampling(p: np.ndarray, row: int, dt, steps_per_period: int | None = None) -> np.ndarray:
-    """Fill the controller rows C_SAMPLE_STEPS of the parameters ``p`` for the steps ``dt`` (``sampling_steps``);
-    returns the sample intervals run [s] (NaN where no controller)."""
+    """Fill the controller rows C_SAMPLE_STEPS of the parameters ``p`` for the steps ``dt`` (``sampling_steps``),
+    and run a lag shorter than FAST_LAG dt as none (C_LAG 0); returns the sample intervals run [s] (NaN where no
+    controller)."""
     intervals = np.full(p.shape[1], np.nan)
     dt = np.broadcast_to(np.asarray(dt, float), (p.shape[1],))
+    fast = (p[row + C_LAW] != 0.0) & (p[row + C_LAG] > 0.0) & (p[row + C_LAG] < FAST_LAG * dt)
+    p[row + C_LAG, fast] = 0.0
     for law in np.unique(p[row + C_LAW]):
         if law == 0.0:
             continue

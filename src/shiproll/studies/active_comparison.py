@@ -48,8 +48,8 @@ def controller_comparison(variants: dict, ratios, amplitudes, froude_number: flo
                           progress=None) -> xr.Dataset:
     """Limits-of-stability maps of every variant (:func:`tank_variants`) on one grid, joined on a ``tank``
     dimension, with the pump's numbers of the active ones (NaN elsewhere) and per variant: the unstable area,
-    the largest pump power and pressure over the stable and unstable cells, the mean energy per hour and the
-    largest saturated share; ``beats_passive`` / ``loses_to_passive`` mark the cells where an active law is
+    the largest pump power and pressure over the stable and unstable cells (steady, and the whole runs' peak), the
+    mean energy per hour and the mean saturated share; ``beats_passive`` / ``loses_to_passive`` mark the cells where an active law is
     stable and the passive tank is not, and the reverse (attrs ``verdict``: the counts in words)."""
     maps = {}
     names = list(variants)

@@ -584,9 +584,18 @@ def prepare_sampling(model: CoupledModel, p: np.ndarray, steps_per_period: int) 
     sample interval was run, with a warning where it is far from the controller's."""
     if not is_active(model):
         return {}
+    controller = model.tank.controller
+    asked = controller.sample_interval
+    shortest = 2 * math.pi / float(np.max(p[kernel.P_OMEGA]))
+    if asked > shortest:
+        raise ShiprollInputError(f"{controller.source}: sample_interval: expected at most the shortest encounter period "
+                                 f"of the run, {shortest:.3g} s (a controller sampling less than once a period), "
+                                 f"received {asked:g} s")
     dt = 2 * math.pi / (p[kernel.P_OMEGA] * steps_per_period)
+    if 0 < controller.lag < active_tank.FAST_LAG * float(dt.max()):
+        warn(f"{controller.source}: lag: {controller.lag:g} s is below half the run's step ({float(dt.max()):.3g} s at "
+             "the longest period): run as no lag where it is (the pump follows its command within the step)")
     run = active_tank.set_sampling(p, kernel.P_CONTROLLER, dt, steps_per_period)
-    asked = model.tank.controller.sample_interval
     if run.max() > 1.5 * asked or run.min() < asked / 1.5:
         warn(f"{model.tank.controller.source}: sample_interval: {asked:g} s asked, {run.min():.3g} to {run.max():.3g} s "
              f"run (whole steps of T_e / {steps_per_period} that repeat with the encounter period): set "
@@ -1055,13 +1064,22 @@ def closed_loop_components(model: CoupledModel) -> list[int]:
     return used
 
 
+MAX_CLOSED_LOOP_STEPS = 4096  # steps per period of a closed-loop Floquet map: a finer sampling is refused
+
+
 def closed_loop_steps(model: CoupledModel, p: np.ndarray, minimum: int = MONODROMY_STEPS) -> int:
     """Steps per encounter period of an active tank's Floquet map: the smallest multiple of MONODROMY_STEPS, at
     least ``minimum``, whose step is at most the controller's sample_interval at the longest encounter period
     of the points ``p`` (the coarse monodromy step of a passive map would sample far slower than asked)."""
     longest = 2 * math.pi / float(np.min(p[kernel.P_OMEGA]))
-    multiples = math.ceil(longest / (MONODROMY_STEPS * model.tank.controller.sample_interval) - 1e-9)
+    interval = model.tank.controller.sample_interval
+    multiples = math.ceil(longest / (MONODROMY_STEPS * interval) - 1e-9)
     steps = MONODROMY_STEPS * max(multiples, 1)
+    if steps > MAX_CLOSED_LOOP_STEPS:
+        raise ShiprollInputError(f"{model.tank.controller.source}: sample_interval: expected at least "
+                                 f"{longest / MAX_CLOSED_LOOP_STEPS:.3g} s for a closed-loop Floquet map (at most "
+                                 f"{MAX_CLOSED_LOOP_STEPS} steps per encounter period of {longest:.3g} s), received "
+                                 f"{interval:g} s")
     while steps < minimum:
         steps += MONODROMY_STEPS
     return steps

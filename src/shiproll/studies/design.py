@@ -142,8 +142,9 @@ IRREGULAR_MEASURES = {
 
 # an active tank's per-speed measures (the sweep's PUMP_TASK_VARIABLES), beside the map's
 PUMP_MEASURES = {
-    "pump_power": ("largest_pump_power", "largest_pump_power",
-                   "largest pump power of the design's map (its stable and unstable cells; NaN: no active tank)", "W",
+    "pump_power": ("peak_pump_power", "largest_pump_power",
+                   "largest pump power of the design's map, its whole runs (the start from the initial heel too) over its "
+                   "stable and unstable cells; NaN: no active tank", "W",
                    "largest pump power without tank (none: NaN)", "largest pump power with the best design"),
     "pump_energy": ("mean_pump_energy_per_hour", "mean_pump_energy_per_hour",
                     "mean over the design's map (its stable and unstable cells) of the pump's energy per hour", "kW h",
@@ -215,7 +216,8 @@ class _Search:
                 self.measures[name].append(v[row[d]] if evaluated else np.full(len(speeds), np.nan))
 
     def _over_power(self, measured: dict, row: int) -> bool:
-        """Whether a mapped design's pump went beyond the power limit at a speed (its maps' largest pump power)."""
+        """Whether a mapped design's pump went beyond the power limit at a speed (its maps' largest pump power over the
+        whole runs: a law that stops the roll idles in the end, so its steady power says nothing of the pump it needs)."""
         limit = self.config.max_pump_power
         return limit is not None and bool(np.any(measured["pump_power"][row] > limit))
 

@@ -337,11 +337,16 @@ def _prepare_controllers(conditions, p, y0, s0, dt) -> np.ndarray:
         if not is_active(c.model):
             continue
         controller, run = c.model.tank.controller, float(intervals[columns].max())
-        key = (controller.source, controller.sample_interval)
-        if key not in warned and not controller.sample_interval / 1.5 <= run <= 1.5 * controller.sample_interval:
-            warned.add(key)
+        key = (controller.source, controller.sample_interval, controller.lag)
+        if key in warned:
+            continue
+        warned.add(key)
+        if not controller.sample_interval / 1.5 <= run <= 1.5 * controller.sample_interval:
             warn(f"{controller.source}: sample_interval: {controller.sample_interval:g} s asked, {run:.3g} s run (whole "
                  f"steps of the run's time step {dt:.3g} s); give a larger steps_per_period")
+        if 0 < controller.lag < active_tank.FAST_LAG * dt:
+            warn(f"{controller.source}: lag: {controller.lag:g} s is below half the run's step ({dt:.3g} s): run as no "
+                 "lag (the pump follows its command within the step)")
     return intervals
 
 

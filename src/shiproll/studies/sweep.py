@@ -121,6 +121,8 @@ _IRREGULAR_TASK = {
 PUMP_TASK_VARIABLES = {
     "largest_pump_power": ("f8", "largest pump power |dp Q| over the map's stable and unstable cells (NaN: no active "
                                  "tank)", "W"),
+    "peak_pump_power": ("f8", "largest pump power |dp Q| of the whole runs (the start from the initial heel too) of "
+                              "the map's stable and unstable cells (NaN: no active tank)", "W"),
     "mean_pump_energy_per_hour": ("f8", "mean over the map's stable and unstable cells of the energy the pump draws per "
                                         "hour (NaN: no active tank)", "kW h"),
     "mean_pump_saturated_fraction": ("f8", "mean over the map's stable and unstable cells of the share of steps at "
@@ -447,7 +449,8 @@ def _pump_numbers(ds: xr.Dataset) -> dict:
     if not all(name in ds.data_vars for name in PUMP_VARIABLES):
         return {name: math.nan for name in PUMP_TASK_VARIABLES}
     over = pump_over_cells(ds)
-    return {"largest_pump_power": over["pump_power_max"], "mean_pump_energy_per_hour": over["pump_energy_per_hour"],
+    return {"largest_pump_power": over["pump_power_max"], "peak_pump_power": over["pump_power_peak"],
+            "mean_pump_energy_per_hour": over["pump_energy_per_hour"],
             "mean_pump_saturated_fraction": over["pump_saturated_fraction"]}
 
 

@@ -592,7 +592,7 @@ def _map_lines(summary: dict, period_name: str, np) -> list[str]:
                 row = np.asarray(result["exceedance_probability"], float)[i, :, k]
                 lines.append(f"{h:8.3g}" + "".join(f"{v:8.3f}" if np.isfinite(v) else f"{'-':>8s}" for v in row))
     for label, pump in summary.get("pump", {}).items():
-        if "pump_over" in pump:
+        if "pump_over" in pump and pump.get("controller") not in ("none", "passive"):  # a tank label with a pump
             lines.append(f"{label}: " + _pump_line(pump.get("controller", summary["controller"]), pump))
     lines.append(summary["exposure_rule"])
     return lines
