@@ -210,8 +210,24 @@ def irregular_results(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
+def comparison():
+    """No tank, the passive tank and each pump law on a 3 x 2 grid of short runs (studies.active_comparison)."""
+    from shiproll.descriptions.coupled import RunSettings, load_model_file
+    from shiproll.descriptions.presets import COUPLED, preset_path
+    from shiproll.studies.active_comparison import controller_comparison, tank_variants
+    from shiproll.studies.coupled import resolve_model
+    from shiproll.studies.coupled_design import resolved_with, without_tank
+
+    model_file = load_model_file(preset_path("trawler", COUPLED))
+    with_tank = resolve_model(model_file)
+    variants = tank_variants(with_tank, resolved_with(with_tank, without_tank(model_file)))
+    return controller_comparison(variants, [2.1, 2.3, 2.5], [0.8, 1.0], 0.3, math.pi,
+                                 run=RunSettings(periods=40, record_periods=10))
+
+
+@pytest.fixture(scope="module")
 def drawings(ship_chart, canonical_chart, gz_calm, gz_wave, gz_failed, parametric_roll, beam_roll, response, cehipar,
-             validation, tank_ship, decay, ship, box, irregular_results):
+             validation, tank_ship, decay, ship, box, irregular_results, comparison):
     """Every figure as (name, build the Figure, write the PNG to a path)."""
     curve = threshold_curve(np.linspace(0.5, 2.6, 12), 0.05)
     tank_ds = tank_response(cehipar, np.linspace(0.1, 3.0, 60))
@@ -225,6 +241,8 @@ def drawings(ship_chart, canonical_chart, gz_calm, gz_wave, gz_failed, parametri
     runs, time_map, floquet, boundaries, quasi = coupled_datasets()
     records, sea_grid = irregular_results
     return {
+        "controller_comparison": (lambda: figures.controller_comparison_figure(comparison),
+                                  lambda p: figures.controller_comparison(comparison, p)),
         "irregular_roll_maxima": (lambda: figures.irregular_roll_maxima_figure(records),
                                   lambda p: figures.irregular_roll_maxima(records, p)),
         "irregular_map": (lambda: figures.irregular_map_figure(sea_grid), lambda p: figures.irregular_map(sea_grid, p)),
@@ -321,7 +339,7 @@ NAMES = ["mathieu_chart_ship", "mathieu_chart_canonical", "threshold_curve", "ro
          "decay_analysis", "gz_curve_calm", "gz_curve_failed", "gm_along_wave", "gz_calm_crest_trough", "restoring_fit",
          "coupled_time_series", "stability_map", "stability_map_floquet", "stability_boundaries", "quasi_static_gm",
          "damping_against_amplitude", "sgisc_level1_against_kg", "sgisc_levels_1_2_against_kg", "design_trade_off",
-         "irregular_roll_maxima", "irregular_map"]
+         "irregular_roll_maxima", "irregular_map", "controller_comparison"]
 
 
 # ------------------------------------------------------------------------------- helpers
