@@ -531,23 +531,43 @@ def tabulated_upright_variational(t, y, dydt, p, table, level_low, inverse_level
                              upright_step)
     rate = np.empty((N_STATE, m))
     accelerations(base, rate, p, w)
-    for d in range(N_STATE):
-        for i in range(m):
-            dydt[d, i] = rate[d, i]
+    _copy_rates(rate, dydt)
     shifted = np.empty((N_STATE, m))
-    rolled = np.empty((N_SCRATCH, m))
+    rolled = _column_scratch(w)  # a column moves roll, the tank and their rates only: the wave and pitch rows stay
     shifted_rate = np.empty((N_STATE, m))
-    for i in range(m):  # a column moves roll, the tank and their rates only: the wave and pitch rows stay
-        for s in (S_COS_CHI, S_SIN_CHI, S_COS_THETA, S_SIN_THETA, S_RESTORING, S_RESTORING + 2):
-            rolled[s, i] = w[s, i]
     for c in range(4):
         row = N_STATE + 4 * c
         _shift_along(base, y, row, shifted)
         _roll_and_tank_trigonometry(shifted, p, rolled)
-        for i in range(m):
-            rolled[S_RESTORING + 1, i] = w[S_RESTORING + 1, i] + roll_stiffness[i] * VARIATIONAL_STEP * y[row, i]
+        _column_roll_moment(y, row, w, roll_stiffness, rolled)
         accelerations(shifted, shifted_rate, p, rolled)
         _column_rates(y, row, rate, shifted_rate, dydt)
+
+
+@njit(inline="always")
+def _copy_rates(rate, dydt):
+    """The state's rates into the first rows of ``dydt`` (the columns' rows follow)."""
+    for d in range(rate.shape[0]):
+        for i in range(rate.shape[1]):
+            dydt[d, i] = rate[d, i]
+
+
+@njit(inline="always")
+def _column_scratch(w):
+    """The scratch of a variational column on the upright orbit: the state's wave, pitch and heave-pitch
+    restoring rows (a column moves roll and the tank only); the others each column fills."""
+    rolled = np.empty((N_SCRATCH, w.shape[1]))
+    for i in range(w.shape[1]):
+        for s in (S_COS_CHI, S_SIN_CHI, S_COS_THETA, S_SIN_THETA, S_RESTORING, S_RESTORING + 2):
+            rolled[s, i] = w[s, i]
+    return rolled
+
+
+@njit(inline="always")
+def _column_roll_moment(y, row, w, roll_stiffness, rolled):
+    """A column's roll moment: the state's K + (dK/dphi) times the column's roll, moved VARIATIONAL_STEP."""
+    for i in range(w.shape[1]):
+        rolled[S_RESTORING + 1, i] = w[S_RESTORING + 1, i] + roll_stiffness[i] * VARIATIONAL_STEP * y[row, i]
 
 
 @njit(inline="always")
@@ -585,9 +605,7 @@ def variational_of(rhs, t, y, dydt, p):
     rhs(t, base, rate, p)
     shifted = np.empty((N_STATE, m))
     shifted_rate = np.empty((N_STATE, m))
-    for d in range(N_STATE):
-        for i in range(m):
-            dydt[d, i] = rate[d, i]
+    _copy_rates(rate, dydt)
     for c in range(4):
         row = N_STATE + 4 * c
         _shift_along(base, y, row, shifted)
@@ -653,9 +671,7 @@ def controlled_variational_of(rhs, t, y, dydt, p):
     rhs(t, base, rate, p)
     shifted = np.empty((N_CONTROLLED_STATE, m))
     shifted_rate = np.empty((N_CONTROLLED_STATE, m))
-    for d in range(N_CONTROLLED_STATE):
-        for i in range(m):
-            dydt[d, i] = rate[d, i]
+    _copy_rates(rate, dydt)
     for c in range(columns):
         row = N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * c
         _controlled_shift_along(base, y, row, p, shifted)
@@ -695,22 +711,16 @@ def tabulated_controlled_variational(t, y, dydt, p, table, level_low, inverse_le
                              x, weights, draft, centre, weight, density, upright, upright_low, upright_inverse,
                              upright_step)
     accelerations(base, rate, p, w)
-    for d in range(N_CONTROLLED_STATE):
-        for i in range(m):
-            dydt[d, i] = rate[d, i]
+    _copy_rates(rate, dydt)
     shifted = np.empty((N_CONTROLLED_STATE, m))
-    rolled = np.empty((N_SCRATCH, m))
+    rolled = _column_scratch(w)  # a column moves roll, the tank, their rates and the pump: the wave and pitch rows stay
     shifted_rate = np.empty((N_CONTROLLED_STATE, m))
-    for i in range(m):  # a column moves roll, the tank, their rates and the pump: the wave and pitch rows stay
-        for s in (S_COS_CHI, S_SIN_CHI, S_COS_THETA, S_SIN_THETA, S_RESTORING, S_RESTORING + 2):
-            rolled[s, i] = w[s, i]
     for c in range(columns):
         row = N_CONTROLLED_STATE + CONTROLLED_COMPONENTS * c
         _controlled_shift_along(base, y, row, p, shifted)
         _roll_and_tank_trigonometry(shifted, p, rolled)
         controller_rates(shifted, shifted_rate, p, P_CONTROLLER, N_STATE, rolled, S_PUMP_FORCE, S_TAN_TAU)
-        for i in range(m):
-            rolled[S_RESTORING + 1, i] = w[S_RESTORING + 1, i] + roll_stiffness[i] * VARIATIONAL_STEP * y[row, i]
+        _column_roll_moment(y, row, w, roll_stiffness, rolled)
         accelerations(shifted, shifted_rate, p, rolled)
         _controlled_column_rates(y, row, p, rate, shifted_rate, dydt)
 
